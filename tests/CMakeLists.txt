@@ -88,3 +88,9 @@ slosh_add_test(test_spheric09_empty SOURCES test_spheric09_empty.cpp LABELS phys
 slosh_add_test(test_mps_physics SOURCES test_mps_physics.cpp LABELS physics TIMEOUT 1200 WITH_TEST_MODULES)
 slosh_add_test(test_mps_long SOURCES test_mps_long.cpp LABELS long TIMEOUT 7200 WITH_TEST_MODULES)
 slosh_add_test(test_reference_doc SOURCES test_reference_doc.cpp WITH_TEST_MODULES)
+
+# The MPS module's unit-level verification (issue 3): operators on lattices, the PPE, the frame
+# force, scenes and particle files, outputs, determinism, close-particle guards.
+slosh_add_test(test_mps_lattice_operators SOURCES test_mps_lattice_operators.cpp)
+slosh_add_test(test_mps_frame_force SOURCES test_mps_frame_force.cpp)
+slosh_add_test(test_mps_close_particles SOURCES test_mps_close_particles.cpp)

@@ -1,0 +1,387 @@
+// The MPS operators on a regular lattice (formulation.md, section 9), for the effective radii
+// 2.1, 2.5 and 3.1 l0, on interior particles (a full neighbourhood): the gradient of a linear
+// field, the Laplacian of |x|^2, the rate of number density D_i for a linear velocity field, the
+// lattice constants against hand computation, and the momentum and torque balance of the pair
+// forces on a jittered cloud.
+//
+// Round-off: the operators sum terms of size |p| w / r, which for the fields below are up to
+// about 1e3 times the result; 1e-10 relative leaves a margin of some 1e3 over the measured
+// errors (printed) and still fails for any error of the formula (at least 1e-3).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "mps_test_support.hpp"
+#include "slosh/mps/operators.hpp"
+#include "slosh/mps/weight.hpp"
+
+using slosh::mps::GradientForm;
+using slosh::mps::GradientOutput;
+using slosh::mps::Kind;
+using slosh::mps::LaplacianCoefficient;
+using slosh::mps::LaplacianModel;
+using slosh::mps::LatticeConstants;
+using slosh::mps::lattice_constants;
+using slosh::mps::ParticleSet;
+using slosh::test::interior;
+using slosh::test::neighbours;
+using slosh::test::square_lattice;
+
+namespace {
+
+constexpr double kL0 = 0.01;  // [m]
+constexpr double kRoundOff = 1e-10;
+constexpr double kRadii[] = {2.1, 2.5, 3.1};  // in l0
+
+/// The lattice constants by hand: the lattice offsets (i, j) l0 within re, summed here without
+/// the code under test. Returns n0, lambda / l0^2 and sum l0 / r.
+struct HandConstants {
+  double n0 = 0.0, lambda = 0.0, inv_r = 0.0;
+};
+HandConstants by_hand(double re_l0) {
+  // The offsets of a square lattice within 3.1 l0, grouped by distance: (multiplicity, r / l0).
+  const std::pair<int, double> shells[] = {
+      {4, 1.0},           {4, std::sqrt(2.0)}, {4, 2.0},  {8, std::sqrt(5.0)},
+      {4, std::sqrt(8.0)}, {4, 3.0},           {8, std::sqrt(10.0)}};
+  HandConstants h;
+  double r2w = 0.0;
+  for (const auto& [count, r] : shells) {
+    if (r >= re_l0) continue;
+    const double w = re_l0 / r - 1.0;
+    h.n0 += count * w;
+    r2w += count * r * r * w;
+    h.inv_r += count / r;
+  }
+  h.lambda = r2w / h.n0;
+  return h;
+}
+
+double norm(double x, double y) { return std::hypot(x, y); }
+
+struct Gradient {
+  GradientOutput out;
+  std::vector<double> pmin;
+};
+Gradient gradient(const ParticleSet& ps, const slosh::mps::NeighbourList& nl, GradientForm form,
+                  const LatticeConstants& c, const std::vector<double>& p) {
+  Gradient g;
+  slosh::mps::neighbourhood_minimum(ps, nl, c.re * c.re, p, g.pmin);
+  slosh::mps::pressure_gradient(ps, nl, form, c, p, g.pmin, 0.0, 0.0, g.out);
+  return g;
+}
+
+class Lattice : public ::testing::TestWithParam<double> {
+ protected:
+  void SetUp() override {
+    re_l0_ = GetParam();
+    re_ = re_l0_ * kL0;
+    ps_ = square_lattice(21, 21, kL0);
+    nl_ = neighbours(ps_, re_);
+    c_ = lattice_constants(re_, kL0);
+  }
+  double re_l0_ = 0.0, re_ = 0.0;
+  ParticleSet ps_;
+  slosh::mps::NeighbourList nl_;
+  LatticeConstants c_;
+};
+
+}  // namespace
+
+INSTANTIATE_TEST_SUITE_P(Radii, Lattice, ::testing::ValuesIn(kRadii), [](const auto& info) {
+  return "re" + std::to_string(static_cast<int>(std::lround(info.param * 10))) + "_tenths_l0";
+});
+
+TEST_P(Lattice, ConstantsMatchTheHandSums) {
+  const auto h = by_hand(re_l0_);
+  EXPECT_NEAR(c_.n0, h.n0, 1e-12 * h.n0);
+  EXPECT_NEAR(c_.lambda / (kL0 * kL0), h.lambda, 1e-12 * h.lambda);
+  // (D_i / n0) / (-div u) = re sum(1/r) / (d n0); HL of |x|^2 over 2d = 3 re sum(1/r) / (2d n0).
+  EXPECT_NEAR(c_.source_factor, re_l0_ * h.inv_r / (2.0 * h.n0), 1e-12);
+  EXPECT_NEAR(c_.hl_laplacian_factor, 3.0 * re_l0_ * h.inv_r / (4.0 * h.n0), 1e-12);
+  // n0 is the number density of an interior particle of the lattice the test built.
+  std::vector<double> n;
+  slosh::mps::number_density(ps_, nl_, ps_.size(), re_, c_.n0, kL0, n, nullptr, nullptr);
+  for (auto i : interior(ps_, re_)) ASSERT_NEAR(n[i], c_.n0, kRoundOff * c_.n0) << i;
+  // The constants depend on re / l0 only.
+  const auto other = lattice_constants(re_l0_ * 0.004, 0.004);
+  EXPECT_NEAR(other.n0, c_.n0, 1e-12 * c_.n0);
+  EXPECT_NEAR(other.source_factor, c_.source_factor, 1e-12);
+  EXPECT_NEAR(other.hl_laplacian_factor, c_.hl_laplacian_factor, 1e-12);
+  std::printf("re = %.1f l0: n0 = %.6f, lambda = %.6f l0^2, neighbours %g, source factor %.6f, "
+              "HL factor %.6f, flat-surface asymmetry %.6f\n",
+              re_l0_, c_.n0, c_.lambda / (kL0 * kL0), c_.neighbours, c_.source_factor,
+              c_.hl_laplacian_factor, c_.surface_asymmetry);
+}
+
+TEST(LatticeConstants, PublishedValues) {
+  // formulation.md: n0 = 6.5397 at 2.1 l0; source factor about 1.42 at 2.1 l0 and 1.24 at 3.1 l0;
+  // HL factor about 2.1 at 2.1 l0 and 1.86 at 3.1 l0 (the figures are given to 3-4 digits).
+  const auto c21 = lattice_constants(2.1 * kL0, kL0), c31 = lattice_constants(3.1 * kL0, kL0);
+  EXPECT_NEAR(c21.n0, 6.5397, 5e-5);
+  EXPECT_EQ(c21.neighbours, 12.0);
+  // lambda at 2.1 l0: (4 * 1.1 + 8 (2.1 / sqrt 2 - 1) + 16 * 0.05) / n0 l0^2 = 1.38835 l0^2.
+  EXPECT_NEAR(c21.lambda / (kL0 * kL0), 1.38835, 5e-5);
+  EXPECT_NEAR(c21.source_factor, 1.417, 5e-4);
+  EXPECT_NEAR(c31.source_factor, 1.24, 5e-3);
+  EXPECT_NEAR(c21.hl_laplacian_factor, 2.1, 0.05);
+  EXPECT_NEAR(c31.hl_laplacian_factor, 1.86, 5e-3);
+  EXPECT_EQ(c31.neighbours, 28.0);  // 4 + 4 + 4 + 8 + 4 + 4: r = 1, sqrt 2, 2, sqrt 5, sqrt 8, 3
+}
+
+TEST_P(Lattice, GradientOfALinearFieldIsExactButThePublishedCmpsIsZero) {
+  const double ax = 3.0e3, ay = -7.0e3, p0 = 2.0e3;  // [Pa/m], [Pa]: p > 0 on the lattice
+  std::vector<double> p(ps_.size());
+  for (std::size_t i = 0; i < ps_.size(); ++i) p[i] = p0 + ax * ps_.x[i] + ay * ps_.y[i];
+  const double a = norm(ax, ay);
+  const auto inner = interior(ps_, re_);
+  ASSERT_GT(inner.size(), 40u);
+  for (auto form : {GradientForm::standard, GradientForm::cmps_sum, GradientForm::cmps_min_i}) {
+    const auto g = gradient(ps_, nl_, form, c_, p);
+    double worst = 0.0;
+    for (auto i : inner) {
+      const double e = norm(g.out.gx[i] - ax, g.out.gy[i] - ay);
+      worst = std::max(worst, e);
+      ASSERT_LE(e, kRoundOff * a) << slosh::mps::to_string(form) << " particle " << i;
+    }
+    std::printf("re = %.1f l0, %s: max |grad p - a| / |a| = %.2e\n", re_l0_,
+                slosh::mps::to_string(form), worst / a);
+  }
+  // Khayyer & Gotoh 2008 as published: for p = a.x every pmin is p minus the same offset, so the
+  // bracket (p_i + p_j) - (pmin_i + pmin_j) is a constant and the symmetric lattice sum of
+  // r_ij w / r^2 makes the gradient vanish (formulation.md, section 3). This needs full
+  // neighbourhoods of i and of every neighbour j: particles 2 re from the edge.
+  const auto g = gradient(ps_, nl_, GradientForm::cmps_published, c_, p);
+  const auto deep = interior(ps_, 2.0 * re_);
+  ASSERT_GT(deep.size(), 8u);
+  for (auto i : deep) ASSERT_LE(norm(g.out.gx[i], g.out.gy[i]), kRoundOff * a) << i;
+  // ... while nearer the edge, where the minima differ, it does not (measured 0.4-1% of |a|: far
+  // above round-off, so the zero above is the lattice's, not a form that returns nothing).
+  double edge = 0.0;
+  for (auto i : interior(ps_, re_)) edge = std::max(edge, norm(g.out.gx[i], g.out.gy[i]));
+  EXPECT_GT(edge, 1e-3 * a);
+}
+
+TEST_P(Lattice, LaplacianOfASquaredRadius) {
+  // phi = |x|^2 + b.x + c: lap phi = 2d = 4 exactly; the linear part cancels on the lattice.
+  std::vector<double> phi(ps_.size());
+  for (std::size_t i = 0; i < ps_.size(); ++i)
+    phi[i] = ps_.x[i] * ps_.x[i] + ps_.y[i] * ps_.y[i] + 0.3 * ps_.x[i] - 0.7 * ps_.y[i] + 5.0;
+  const auto inner = interior(ps_, re_);
+  auto laplacian = [&](const LaplacianCoefficient& lap, std::size_t i) {
+    double s = 0.0;
+    for (auto k = nl_.offset[i]; k < nl_.offset[i + 1]; ++k) {
+      const auto j = nl_.index[k];
+      const double dx = ps_.x[j] - ps_.x[i], dy = ps_.y[j] - ps_.y[i];
+      s += lap(dx * dx + dy * dy) * (phi[j] - phi[i]);
+    }
+    return s;
+  };
+  const LaplacianCoefficient standard(LaplacianModel::standard, c_, 1.0);
+  const LaplacianCoefficient hl(LaplacianModel::hl, c_, 1.0);
+  const LaplacianCoefficient hl_normalised(LaplacianModel::hl, c_, c_.hl_laplacian_factor);
+  for (auto i : inner) {
+    ASSERT_NEAR(laplacian(standard, i), 4.0, 4.0 * kRoundOff) << i;
+    ASSERT_NEAR(laplacian(hl, i) / 4.0, c_.hl_laplacian_factor, kRoundOff) << i;
+    ASSERT_NEAR(laplacian(hl_normalised, i), 4.0, 4.0 * kRoundOff) << i;
+  }
+  const double measured = laplacian(hl, inner[inner.size() / 2]) / 4.0;
+  std::printf("re = %.1f l0: HL Laplacian of |x|^2 / exact = %.6f\n", re_l0_, measured);
+  // The HL operator is off by the factor, not exact: a test that cannot tell them apart is none.
+  EXPECT_GT(std::abs(measured - 1.0), 0.5);
+
+  // The viscous term uses the standard Laplacian: nu lap(u) for u = (|x|^2, 2 |x|^2) + const.
+  const double nu = 1e-6;
+  auto ps = ps_;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double r2 = ps.x[i] * ps.x[i] + ps.y[i] * ps.y[i];
+    ps.u[i] = r2 + 0.1;
+    ps.v[i] = 2.0 * r2 - 0.2;
+  }
+  std::vector<double> vx, vy;
+  slosh::mps::viscous_acceleration(ps, nl_, c_, nu, vx, vy);
+  for (auto i : inner) {
+    ASSERT_NEAR(vx[i], 4.0 * nu, 4.0 * nu * kRoundOff) << i;
+    ASSERT_NEAR(vy[i], 8.0 * nu, 8.0 * nu * kRoundOff) << i;
+  }
+}
+
+TEST_P(Lattice, RateOfNumberDensityOfALinearVelocityField) {
+  // u = u0 + A x: D_i / n0 = -source_factor tr(A) (formulation.md, section 5); a traceless A
+  // (rotation, shear, pure strain) compresses nothing. The uniform part u0 drops out.
+  struct Field {
+    const char* name;
+    double a11, a12, a21, a22;
+  };
+  const Field fields[] = {{"expansion", 0.3, 0.1, -0.2, 0.5},
+                          {"compression", -0.8, 0.0, 0.0, -0.4},
+                          {"rotation", 0.0, -0.6, 0.6, 0.0},
+                          {"shear", 0.0, 0.9, 0.0, 0.0},
+                          {"pure_strain", 0.7, 0.0, 0.0, -0.7}};
+  const auto inner = interior(ps_, re_);
+  for (const auto& f : fields) {
+    auto ps = ps_;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      ps.u[i] = 0.25 + f.a11 * ps.x[i] + f.a12 * ps.y[i];
+      ps.v[i] = -0.5 + f.a21 * ps.x[i] + f.a22 * ps.y[i];
+    }
+    std::vector<double> n, rate;
+    slosh::mps::number_density(ps, nl_, ps.size(), re_, c_.n0, kL0, n, &rate, nullptr);
+    const double trace = f.a11 + f.a22;
+    const double scale = std::abs(f.a11) + std::abs(f.a12) + std::abs(f.a21) + std::abs(f.a22);
+    for (auto i : inner) {
+      const double d = rate[i] / c_.n0;
+      ASSERT_NEAR(d, -c_.source_factor * trace, kRoundOff * scale) << f.name << " " << i;
+    }
+    if (trace != 0.0) {
+      const double factor = rate[inner[0]] / c_.n0 / -trace;
+      std::printf("re = %.1f l0, %s: (D/n0) / (-div u) = %.6f\n", re_l0_, f.name, factor);
+      EXPECT_GT(factor, 1.1);  // not the exact 1: the lattice factor is real
+    }
+  }
+}
+
+TEST_P(Lattice, AsymmetryIsZeroInsideAndTheFlatSurfaceValueOnTop) {
+  std::vector<double> n, asym;
+  slosh::mps::number_density(ps_, nl_, ps_.size(), re_, c_.n0, kL0, n, nullptr, &asym);
+  for (auto i : interior(ps_, re_)) ASSERT_LE(asym[i], kRoundOff) << i;
+  // The top row, away from the sides, sees a half lattice: the flat-surface reference.
+  double ymax = ps_.y[0];
+  for (double y : ps_.y) ymax = std::max(ymax, y);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < ps_.size(); ++i) {
+    if (ps_.y[i] < ymax - 1e-12 || std::abs(ps_.x[i]) > 0.1 - re_) continue;
+    ASSERT_NEAR(asym[i], c_.surface_asymmetry, kRoundOff) << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5u);
+  EXPECT_GT(c_.surface_asymmetry, 0.1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Momentum and torque of the pair forces (formulation.md, section 3): on a jittered cloud with
+// random pressures, the pair term of cmps_sum is antisymmetric, so the sum of the gradients over
+// all particles (the total pressure force, times -V) vanishes, and so does its moment about any
+// point. The published CMPS bracket is antisymmetric too; standard and cmps_min_i are not.
+
+namespace {
+
+struct Balance {
+  double fx = 0.0, fy = 0.0;   ///< sum_i grad p_i
+  double torque = 0.0;         ///< sum_i (r_i - P) x grad p_i
+  double force_scale = 0.0;    ///< sum over pairs of |pair term|: what round-off acts on
+  double torque_scale = 0.0;   ///< sum over pairs of |r_i - P| |pair term|
+};
+
+Balance balance(const ParticleSet& ps, const slosh::mps::NeighbourList& nl,
+                const LatticeConstants& c, const GradientOutput& g, const std::vector<double>& p,
+                double px, double py) {
+  Balance b;
+  const double re2 = c.re * c.re;
+  for (std::size_t i = 0; i < ps.fluid; ++i) {
+    b.fx += g.gx[i];
+    b.fy += g.gy[i];
+    b.torque += (ps.x[i] - px) * g.gy[i] - (ps.y[i] - py) * g.gx[i];
+    for (auto k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const auto j = nl.index[k];
+      const double dx = ps.x[j] - ps.x[i], dy = ps.y[j] - ps.y[i], r2 = dx * dx + dy * dy;
+      if (r2 >= re2) continue;
+      const double r = std::sqrt(r2);
+      const double term = 2.0 / c.n0 * (std::abs(p[i]) + std::abs(p[j])) * (c.re / r - 1.0) / r;
+      b.force_scale += term;
+      b.torque_scale += term * norm(ps.x[i] - px, ps.y[i] - py);
+    }
+  }
+  return b;
+}
+
+class Cloud : public ::testing::TestWithParam<double> {
+ protected:
+  void SetUp() override {
+    re_l0_ = GetParam();
+    ps_ = slosh::test::jittered_lattice(20, 20, kL0, 0.3 * kL0, 2024);
+    std::mt19937_64 gen(7);
+    std::uniform_real_distribution<double> pd(0.0, 1000.0);
+    p_.resize(ps_.size());
+    for (auto& v : p_) v = pd(gen);
+    c_ = lattice_constants(re_l0_ * kL0, kL0);
+    nl_ = neighbours(ps_, c_.re);
+  }
+  double re_l0_ = 0.0;
+  ParticleSet ps_;
+  std::vector<double> p_;
+  LatticeConstants c_;
+  slosh::mps::NeighbourList nl_;
+};
+
+}  // namespace
+
+INSTANTIATE_TEST_SUITE_P(Radii, Cloud, ::testing::ValuesIn(kRadii), [](const auto& info) {
+  return "re" + std::to_string(static_cast<int>(std::lround(info.param * 10))) + "_tenths_l0";
+});
+
+TEST_P(Cloud, AntisymmetricFormsConserveMomentumAndTorque) {
+  // Round-off of a sum of N terms is at most N eps times their magnitude: 1e-13 of the summed
+  // magnitudes is some 500 eps, enough for the reordering of the sums and a margin.
+  constexpr double kSumRoundOff = 1e-13;
+  for (auto form : {GradientForm::cmps_sum, GradientForm::cmps_published}) {
+    const auto g = gradient(ps_, nl_, form, c_, p_);
+    for (const auto& [px, py] : {std::pair{0.0, 0.0}, {0.37, -0.21}, {-5.0, 12.0}}) {
+      const auto b = balance(ps_, nl_, c_, g.out, p_, px, py);
+      EXPECT_LE(norm(b.fx, b.fy), kSumRoundOff * b.force_scale) << slosh::mps::to_string(form);
+      EXPECT_LE(std::abs(b.torque), kSumRoundOff * b.torque_scale)
+          << slosh::mps::to_string(form) << " about (" << px << ", " << py << ")";
+      if (px == 0.0)
+        std::printf("re = %.1f l0, %s: |sum F| / scale = %.1e, |torque| / scale = %.1e\n",
+                    re_l0_, slosh::mps::to_string(form), norm(b.fx, b.fy) / b.force_scale,
+                    std::abs(b.torque) / b.torque_scale);
+    }
+  }
+}
+
+TEST_P(Cloud, TheOtherFormsDoNot) {
+  // The same cloud: a form that is not antisymmetric leaves a net force many orders of
+  // magnitude above round-off (measured 1e-3 to 2e-3 of the summed magnitudes, against 1e-17
+  // for the antisymmetric forms).
+  for (auto form : {GradientForm::standard, GradientForm::cmps_min_i}) {
+    const auto g = gradient(ps_, nl_, form, c_, p_);
+    const auto b = balance(ps_, nl_, c_, g.out, p_, 0.0, 0.0);
+    std::printf("re = %.1f l0, %s: |sum F| / scale = %.2e\n", re_l0_,
+                slosh::mps::to_string(form), norm(b.fx, b.fy) / b.force_scale);
+    EXPECT_GT(norm(b.fx, b.fy), 1e-4 * b.force_scale) << slosh::mps::to_string(form);
+  }
+}
+
+TEST_P(Cloud, TheWallPartIsTheWholeLoadOfAnAntisymmetricForm) {
+  // Make the three bottom rows wall particles: the fluid-fluid pair terms cancel, so the sum of
+  // the fluid's gradients is the wall part (the load of formulation.md, section 7), and the sum
+  // of their moments about O is the wall part's moment.
+  auto ps = ps_;
+  double ymin = ps.y[0];
+  for (double y : ps.y) ymin = std::min(ymin, y);
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.y[i] < ymin + 2.5 * kL0 + 0.3 * kL0) ps.kind[i] = Kind::wall;
+  // group_by_kind reorders the particles: carry the pressures along through the ids.
+  ps.group_by_kind(false);
+  std::vector<double> p(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) p[i] = p_[static_cast<std::size_t>(ps.id[i])];
+  ASSERT_GT(ps.wall, 40u);
+  const auto nl = neighbours(ps, c_.re, ps.solved());
+  const double ox = 0.05, oy = -0.3;
+  GradientOutput g;
+  slosh::mps::pressure_gradient(ps, nl, GradientForm::cmps_sum, c_, p, {}, ox, oy, g);
+  const auto b = balance(ps, nl, c_, g, p, ox, oy);
+  double wx = 0.0, wy = 0.0, wm = 0.0;
+  for (std::size_t i = 0; i < ps.fluid; ++i) {
+    wx += g.wx[i];
+    wy += g.wy[i];
+    wm += g.wm[i];
+  }
+  ASSERT_GT(norm(wx, wy), 1e-3 * b.force_scale);  // the walls carry a real load
+  EXPECT_NEAR(b.fx, wx, 1e-13 * b.force_scale);
+  EXPECT_NEAR(b.fy, wy, 1e-13 * b.force_scale);
+  EXPECT_NEAR(b.torque, wm, 1e-13 * b.torque_scale);
+}
