@@ -232,7 +232,10 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
       }
     }
     inner[start] = r;
-    val[start] = diag;
+    // A row with no neighbour in the Laplacian (an isolated particle not flagged as surface) has
+    // no equation; a shift proportional to its zero diagonal cannot regularise it. It gets
+    // p = 0, the pressure of a splash.
+    val[start] = diag > 0.0 ? diag : 1.0;
     // insertion sort of the row by column (rows are short)
     for (int p = start + 1; p < pos; ++p) {
       const int ci = inner[p];
@@ -246,7 +249,7 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
       inner[q + 1] = ci;
       val[q + 1] = cv;
     }
-    b_[r] = -source[i];
+    b_[r] = diag > 0.0 ? -source[i] : 0.0;
     x_[r] = ps.p[i];
   }
   res.floating_clusters = regularise_floating(static_cast<std::size_t>(m), opt.singular_regularisation);

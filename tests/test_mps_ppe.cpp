@@ -1,0 +1,253 @@
+// The pressure Poisson equation (formulation.md, sections 2 and 6) on small systems whose answer
+// is known: a manufactured source (the discrete Laplacian of a chosen pressure, zero on the
+// Dirichlet particles) has exactly that pressure as its solution. Checks the solve to the
+// tolerance asked, the warm start, a fluid cluster with no free-surface particle, and the
+// incomplete-Cholesky preconditioner against Jacobi.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "mps_test_support.hpp"
+#include "slosh/mps/ppe.hpp"
+#include "slosh/mps/weight.hpp"
+
+using slosh::mps::Kind;
+using slosh::mps::LaplacianCoefficient;
+using slosh::mps::LaplacianModel;
+using slosh::mps::ParticleSet;
+using slosh::mps::Preconditioner;
+
+namespace {
+
+constexpr double kL0 = 0.01;
+constexpr double kRe = 3.1 * kL0;
+
+/// A block of nx x ny fluid particles whose top two rows are free surface (Dirichlet p = 0),
+/// optionally with a second, separate block (`floating` x `floating`, 1 m to the right) that has
+/// no free-surface particle at all.
+struct System {
+  ParticleSet ps;
+  slosh::mps::NeighbourList nl;
+  std::vector<std::uint8_t> surface;
+  std::vector<double> exact, source;
+  std::size_t grounded = 0;  ///< particles [0, grounded) are the block with a free surface
+};
+
+System make_system(int nx, int ny, int floating, const LaplacianCoefficient& lap) {
+  System s;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) s.ps.add((i + 0.5) * kL0, (j + 0.5) * kL0, Kind::fluid);
+  s.grounded = s.ps.size();
+  for (int j = 0; j < floating; ++j)
+    for (int i = 0; i < floating; ++i) s.ps.add(1.0 + (i + 0.5) * kL0, (j + 0.5) * kL0, Kind::fluid);
+  s.ps.group_by_kind(true);
+  s.nl = slosh::test::neighbours(s.ps, kRe, s.ps.solved());
+  const double top = ny * kL0;
+  s.surface.assign(s.ps.size(), 0);
+  s.exact.assign(s.ps.size(), 0.0);
+  for (std::size_t i = 0; i < s.ps.size(); ++i) {
+    const double x = s.ps.x[i], y = s.ps.y[i];
+    if (i < s.grounded) {
+      s.surface[i] = y > top - 2.0 * kL0;
+      // Hydrostatic-like with a horizontal ripple; zero on the Dirichlet rows.
+      if (!s.surface[i]) s.exact[i] = 998.0 * 9.81 * (top - y) + 40.0 * std::sin(25.0 * x);
+    } else {
+      s.exact[i] = 300.0 * std::cos(40.0 * (x - 1.0)) * std::cos(30.0 * y);
+    }
+  }
+  // source_i = lap(p)_i = sum_j a_ij (p_j - p_i), the operator the solver inverts.
+  s.source.assign(s.ps.size(), 0.0);
+  for (std::size_t i = 0; i < s.ps.size(); ++i)
+    for (auto k = s.nl.offset[i]; k < s.nl.offset[i + 1]; ++k) {
+      const auto j = s.nl.index[k];
+      const double dx = s.ps.x[j] - s.ps.x[i], dy = s.ps.y[j] - s.ps.y[i];
+      s.source[i] += lap(dx * dx + dy * dy) * (s.exact[j] - s.exact[i]);
+    }
+  return s;
+}
+
+/// |b - A p| / |b| over the unknowns, recomputed here: b = -source, (A p)_i = -lap(p)_i.
+double true_residual(const System& s, const std::vector<double>& p, const LaplacianCoefficient& lap) {
+  double r2 = 0.0, b2 = 0.0;
+  for (std::size_t i = 0; i < s.ps.size(); ++i) {
+    if (s.surface[i]) continue;
+    double l = 0.0;
+    for (auto k = s.nl.offset[i]; k < s.nl.offset[i + 1]; ++k) {
+      const auto j = s.nl.index[k];
+      const double dx = s.ps.x[j] - s.ps.x[i], dy = s.ps.y[j] - s.ps.y[i];
+      l += lap(dx * dx + dy * dy) * ((s.surface[j] ? 0.0 : p[j]) - p[i]);
+    }
+    r2 += (l - s.source[i]) * (l - s.source[i]);
+    b2 += s.source[i] * s.source[i];
+  }
+  return std::sqrt(r2 / b2);
+}
+
+/// max |p - exact| / max |exact| over particles [from, to).
+double error(const System& s, const std::vector<double>& p, std::size_t from, std::size_t to) {
+  double e = 0.0, m = 0.0;
+  for (std::size_t i = from; i < to; ++i) {
+    e = std::max(e, std::abs(p[i] - s.exact[i]));
+    m = std::max(m, std::abs(s.exact[i]));
+  }
+  return e / m;
+}
+
+slosh::mps::Options options(double tol, Preconditioner pc = Preconditioner::jacobi) {
+  slosh::mps::Options o;
+  o.ppe_tolerance = tol;
+  o.ppe_max_iterations = 5000;
+  o.preconditioner = pc;
+  return o;
+}
+
+const auto kC = slosh::mps::lattice_constants(kRe, kL0);
+
+}  // namespace
+
+TEST(Ppe, ManufacturedSourceIsSolvedToTheToleranceAsked) {
+  for (auto model : {LaplacianModel::hl, LaplacianModel::standard}) {
+    const LaplacianCoefficient lap(model, kC, 1.0);
+    auto s = make_system(16, 14, 0, lap);
+    for (double tol : {1e-4, 1e-8, 1e-12}) {
+      auto ps = s.ps;  // cold start: p = 0
+      slosh::mps::PressureSolver solver;
+      const auto r = solver.solve(ps, s.nl, s.surface, s.source, lap, options(tol));
+      ASSERT_TRUE(r.converged);
+      EXPECT_EQ(r.floating_clusters, 0u);
+      EXPECT_EQ(r.unknowns, 16u * 12u);
+      EXPECT_GT(r.iterations, 5);
+      EXPECT_LE(r.relative_residual, tol);
+      // The residual the solver reports is the true one (CG's recurrence drifts from it only by
+      // round-off, here below 1e-13).
+      const double res = true_residual(s, ps.p, lap);
+      EXPECT_LE(res, tol * 1.001 + 1e-13) << tol;
+      // Error <= cond(A) x residual; this 192-unknown system has cond(A) of a few hundred, so
+      // 1e3 x tol bounds the error (measured values printed).
+      const double err = error(s, ps.p, 0, s.grounded);
+      EXPECT_LE(err, 1e3 * tol) << tol;
+      for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (s.surface[i]) {
+          ASSERT_EQ(ps.p[i], 0.0);
+        }
+      }
+      std::printf("%s Laplacian, tolerance %.0e: %d iterations, residual %.2e (recomputed %.2e), "
+                  "error %.2e\n",
+                  model == LaplacianModel::hl ? "HL" : "standard", tol, r.iterations,
+                  r.relative_residual, res, err);
+    }
+  }
+}
+
+TEST(Ppe, WarmStartFromTheAnswerNeedsNoIteration) {
+  const LaplacianCoefficient lap(LaplacianModel::hl, kC, 1.0);
+  auto s = make_system(16, 14, 0, lap);
+  auto ps = s.ps;
+  ps.p = s.exact;
+  slosh::mps::PressureSolver solver;
+  const auto r = solver.solve(ps, s.nl, s.surface, s.source, lap, options(1e-10));
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(r.iterations, 1);
+  EXPECT_LE(error(s, ps.p, 0, s.grounded), 1e-12);
+  // A guess off by a little converges faster than a cold start.
+  auto near = s.ps;
+  for (std::size_t i = 0; i < near.size(); ++i) near.p[i] = s.exact[i] * (1.0 + 1e-6);
+  auto cold = s.ps;
+  slosh::mps::PressureSolver a, b;
+  const auto rn = a.solve(near, s.nl, s.surface, s.source, lap, options(1e-10));
+  const auto rc = b.solve(cold, s.nl, s.surface, s.source, lap, options(1e-10));
+  EXPECT_LT(rn.iterations, rc.iterations);
+}
+
+TEST(Ppe, AClusterWithNoFreeSurfaceIsRegularisedAndCounted) {
+  const LaplacianCoefficient lap(LaplacianModel::hl, kC, 1.0);
+  auto s = make_system(16, 14, 6, lap);
+  auto ps = s.ps;
+  slosh::mps::PressureSolver solver;
+  const auto r = solver.solve(ps, s.nl, s.surface, s.source, lap, options(1e-10));
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.floating_clusters, 1u);
+  for (double p : ps.p) ASSERT_TRUE(std::isfinite(p));
+  // The block with a free surface is solved as if alone; the floating one, whose source is
+  // consistent (a Laplacian), is solved up to a constant, and the shift of 1e-6 of the diagonal
+  // leaves a residual of that order.
+  EXPECT_LE(error(s, ps.p, 0, s.grounded), 1e-7);
+  double mean_p = 0.0, mean_e = 0.0;
+  const auto nf = static_cast<double>(ps.size() - s.grounded);
+  for (std::size_t i = s.grounded; i < ps.size(); ++i) {
+    mean_p += ps.p[i] / nf;
+    mean_e += s.exact[i] / nf;
+  }
+  for (std::size_t i = s.grounded; i < ps.size(); ++i)
+    ASSERT_NEAR(ps.p[i] - mean_p, s.exact[i] - mean_e, 1e-3 * 300.0) << i;
+
+  // A source that is not consistent (a uniform compression of the drop) still gives a finite
+  // answer.
+  auto inconsistent = make_system(16, 14, 6, lap);
+  for (std::size_t i = inconsistent.grounded; i < inconsistent.ps.size(); ++i)
+    inconsistent.source[i] = -1e5;
+  slosh::mps::PressureSolver solver2;
+  const auto r2 = solver2.solve(inconsistent.ps, inconsistent.nl, inconsistent.surface,
+                                inconsistent.source, lap, options(1e-10));
+  EXPECT_TRUE(r2.converged);
+  EXPECT_EQ(r2.floating_clusters, 1u);
+  for (double p : inconsistent.ps.p) ASSERT_TRUE(std::isfinite(p));
+
+  // Without the regularisation the inconsistent system has no solution: CG cannot converge.
+  // (This is what the shift is for; it shows the test above can fail.)
+  auto bare = make_system(16, 14, 6, lap);
+  for (std::size_t i = bare.grounded; i < bare.ps.size(); ++i) bare.source[i] = -1e5;
+  auto o = options(1e-10);
+  o.singular_regularisation = 0.0;
+  o.ppe_max_iterations = 400;
+  slosh::mps::PressureSolver solver3;
+  const auto r3 = solver3.solve(bare.ps, bare.nl, bare.surface, bare.source, lap, o);
+  EXPECT_FALSE(r3.converged);
+}
+
+TEST(Ppe, AnIsolatedParticleNotOnTheSurfaceIsAClusterOfOne) {
+  // A particle with no neighbour at all has an empty row (A_ii = 0): a shift proportional to the
+  // diagonal cannot regularise it. The module flags such a splash as free surface unless
+  // free_surface.splash_beta is 0; the solver must not fail either way.
+  const LaplacianCoefficient lap(LaplacianModel::hl, kC, 1.0);
+  auto s = make_system(16, 14, 6, lap);
+  s.ps.add(2.0, 0.005, Kind::fluid);
+  s.ps.group_by_kind(false);
+  s.surface.push_back(0);
+  s.source.push_back(-1e5);
+  s.exact.push_back(0.0);
+  s.nl = slosh::test::neighbours(s.ps, kRe, s.ps.solved());
+  for (auto pc : {Preconditioner::jacobi, Preconditioner::incomplete_cholesky}) {
+    auto ps = s.ps;
+    slosh::mps::PressureSolver solver;
+    const auto r = solver.solve(ps, s.nl, s.surface, s.source, lap, options(1e-10, pc));
+    EXPECT_TRUE(r.converged);
+    EXPECT_EQ(r.floating_clusters, 2u);
+    for (double p : ps.p) ASSERT_TRUE(std::isfinite(p));
+    EXPECT_EQ(ps.p.back(), 0.0);  // nothing pushes on it: the pressure of a splash
+    EXPECT_LE(error(s, ps.p, 0, s.grounded), 1e-7);
+  }
+}
+
+TEST(Ppe, IncompleteCholeskyGivesTheSameAnswerInFewerIterations) {
+  const LaplacianCoefficient lap(LaplacianModel::hl, kC, 1.0);
+  auto s = make_system(30, 30, 0, lap);
+  const double tol = 1e-10;
+  auto pj = s.ps, pi = s.ps;
+  slosh::mps::PressureSolver a, b;
+  const auto rj = a.solve(pj, s.nl, s.surface, s.source, lap, options(tol, Preconditioner::jacobi));
+  const auto ri = b.solve(pi, s.nl, s.surface, s.source, lap,
+                          options(tol, Preconditioner::incomplete_cholesky));
+  ASSERT_TRUE(rj.converged);
+  ASSERT_TRUE(ri.converged);
+  EXPECT_LE(ri.relative_residual, tol);
+  EXPECT_LE(true_residual(s, pi.p, lap), tol * 1.001 + 1e-13);
+  // Both within cond(A) x tol of the answer (cond ~ 1e3 for 840 unknowns), hence of each other.
+  EXPECT_LE(error(s, pi.p, 0, s.grounded), 1e4 * tol);
+  EXPECT_LE(error(s, pj.p, 0, s.grounded), 1e4 * tol);
+  EXPECT_LT(ri.iterations, rj.iterations);
+  std::printf("30 x 30 block: Jacobi %d iterations, incomplete Cholesky %d\n", rj.iterations,
+              ri.iterations);
+}
