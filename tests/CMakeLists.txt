@@ -95,3 +95,4 @@ slosh_add_test(test_mps_lattice_operators SOURCES test_mps_lattice_operators.cpp
 slosh_add_test(test_mps_ppe SOURCES test_mps_ppe.cpp)
 slosh_add_test(test_mps_frame_force SOURCES test_mps_frame_force.cpp)
 slosh_add_test(test_mps_close_particles SOURCES test_mps_close_particles.cpp)
+slosh_add_test(test_mps_scene SOURCES test_mps_scene.cpp WITH_TEST_MODULES)

@@ -181,8 +181,11 @@ void read_particle_file(const std::string& file, ParticleSet& ps) {
       if (!col.count(k)) return def;
       if (col[k] >= f.size()) throw FileError(where, std::string("missing column ") + k);
       try {
-        const double v = std::stod(f[col[k]]);
-        if (!std::isfinite(v)) throw std::invalid_argument("not finite");
+        std::size_t used = 0;
+        const double v = std::stod(f[col[k]], &used);
+        // The whole cell must be the number: "0.3abc" is not 0.3.
+        if (!std::isfinite(v) || f[col[k]].find_first_not_of(" \t\r", used) != std::string::npos)
+          throw std::invalid_argument("not finite");
         return v;
       } catch (const std::exception&) {
         throw FileError(where, std::string("column ") + k + ": not a finite number: \"" + f[col[k]] + "\"");
