@@ -132,6 +132,9 @@ void read_particle_file(const std::string& file, ParticleSet& ps) {
   const auto ext = lower(fs::path(file).extension().string());
   if (ext == ".h5" || ext == ".hdf5") {
     auto f = framework::h5::open_file_read(file);
+    for (const char* need : {"position", "kind"})
+      if (H5Lexists(f, need, H5P_DEFAULT) <= 0)
+        throw FileError(file, std::string("no dataset `") + need + "` (position: N x 2 or N x 3; kind: N of 0 fluid, 1 wall, 2 dummy)");
     const auto shape = framework::h5::dataset_shape(f, "position");
     if (shape.size() != 2 || (shape[1] != 2 && shape[1] != 3))
       throw FileError(file, "dataset `position` must be N x 2 or N x 3");
@@ -142,10 +145,17 @@ void read_particle_file(const std::string& file, ParticleSet& ps) {
     std::vector<double> vel, pres;
     if (H5Lexists(f, "velocity", H5P_DEFAULT) > 0) vel = framework::h5::read_doubles(f, "velocity");
     if (H5Lexists(f, "pressure", H5P_DEFAULT) > 0) pres = framework::h5::read_doubles(f, "pressure");
+    if (!vel.empty() && vel.size() != 2 * n && vel.size() != 3 * n)
+      throw FileError(file, "dataset `velocity` must be N x 2 or N x 3, as `position`");
+    if (!pres.empty() && pres.size() != n) throw FileError(file, "`pressure` must have one value per position");
     const std::size_t vc = vel.empty() ? 0 : vel.size() / n;
     for (std::size_t i = 0; i < n; ++i) {
-      ps.add(pos[i * c], pos[i * c + 1], parse_kind(std::to_string(kinds[i]), file),
-             vc ? vel[i * vc] : 0.0, vc ? vel[i * vc + 1] : 0.0, pres.empty() ? 0.0 : pres[i]);
+      const std::string where = file + ": row " + std::to_string(i);
+      const double x = pos[i * c], y = pos[i * c + 1];
+      const double u = vc ? vel[i * vc] : 0.0, v = vc ? vel[i * vc + 1] : 0.0, p = pres.empty() ? 0.0 : pres[i];
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(u) || !std::isfinite(v) || !std::isfinite(p))
+        throw FileError(where, "position, velocity or pressure not finite");
+      ps.add(x, y, parse_kind(std::to_string(kinds[i]), where), u, v, p);
     }
     return;
   }
