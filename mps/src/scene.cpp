@@ -233,9 +233,13 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
   }
   const auto& v0 = scene.at("initial_velocity");
   const double u0 = v0[0].get<double>(), vv0 = v0[1].get<double>();
-  for (std::size_t i = 0; i < scene.at("fluid_blocks").size(); ++i)
+  const std::size_t first_block = sc.particles.size();
+  std::vector<std::size_t> block_end;  // particles [block_end[b-1], block_end[b]) are block b's
+  for (std::size_t i = 0; i < scene.at("fluid_blocks").size(); ++i) {
     add_fluid_block(sc, scene["fluid_blocks"][i], l0, gravity, sp + ".fluid_blocks[" + std::to_string(i) + "]",
                     u0, vv0);
+    block_end.push_back(sc.particles.size());
+  }
   const std::size_t generated = sc.particles.size();
   if (!file_path.empty()) read_particle_file(file_path, sc.particles);
   // Particles from a file are tagged through their (so far unused) pressure slot sign: keep a mask.
@@ -248,12 +252,17 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
     ParticleSet kept;
     std::vector<std::uint8_t> kept_file;
     std::size_t dropped = 0;
+    std::vector<std::size_t> kept_of_block(block_end.size(), 0);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       bool ok = true;
       if (ps.kind[i] == Kind::fluid) {
         if (sc.has_tank && !sc.interior.contains(ps.x[i], ps.y[i])) ok = false;
         for (const auto& r : sc.obstacles)
           if (r.contains(ps.x[i], ps.y[i], -0.25 * l0)) ok = false;
+      }
+      if (ok && i >= first_block && i < generated) {
+        const auto b = static_cast<std::size_t>(std::upper_bound(block_end.begin(), block_end.end(), i) - block_end.begin());
+        ++kept_of_block[b];
       }
       if (ok) {
         kept.add(ps.x[i], ps.y[i], ps.kind[i], ps.u[i], ps.v[i], ps.p[i]);
@@ -262,6 +271,16 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
         ++dropped;
       }
     }
+    // A block that holds no particle (thinner than l0, or wholly outside the tank or inside an
+    // obstacle) is a mistake in the case, not something to drop silently.
+    for (std::size_t b = 0; b < block_end.size(); ++b)
+      if (kept_of_block[b] == 0) {
+        const auto& blk = scene["fluid_blocks"][b];
+        throw ConfigError(sp + ".fluid_blocks[" + std::to_string(b) + "]",
+                          "a block that holds at least one particle inside the tank and outside the obstacles "
+                          "(particles sit at cell centres, l0 = " + std::to_string(l0) + " m)",
+                          "x " + blk.at("x").dump() + ", y " + blk.at("y").dump());
+      }
     from_file = std::move(kept_file);
     if (dropped) sc.warnings.push_back(std::to_string(dropped) + " fluid particle(s) outside the tank or inside an obstacle were dropped");
     ps = std::move(kept);
