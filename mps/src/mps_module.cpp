@@ -33,6 +33,13 @@ std::string fmt(double v) {
   os << v;
   return os.str();
 }
+
+/// "relative residual R after I iterations (tolerance T, U unknowns)": what every report of a
+/// failed solve says.
+std::string describe(const PpeResult& r, double tolerance) {
+  return "relative residual " + fmt(r.relative_residual) + " after " + std::to_string(r.iterations) +
+         " iterations (tolerance " + fmt(tolerance) + ", " + std::to_string(r.unknowns) + " unknowns)";
+}
 }  // namespace
 
 MpsModule::MpsModule(const framework::ModuleSetup& setup)
@@ -166,7 +173,13 @@ void MpsModule::relax() {
   std::int64_t n = 0;
   while (t < duration * (1.0 - 1e-12)) {
     const double dt = std::min(max_time_step().dt, duration - t);
-    advance(dt);
+    try {
+      advance(dt);
+    } catch (const PpeFailure& f) {
+      throw NumericalError(name() + ": the pressure solve did not converge while settling the initial arrangement "
+                           "(scene.relaxation), settling step " + std::to_string(n + 1) + " at " + fmt(t + dt) +
+                           " s of " + fmt(duration) + " s: " + describe(f.result, opt_.ppe_tolerance));
+    }
     const double f = std::exp(-dt / tau);
     for (std::size_t i = 0; i < ps_.fluid; ++i) {
       ps_.u[i] *= f;
@@ -230,10 +243,8 @@ void MpsModule::step(double t, double dt) {
       advance(dt);
     } catch (const PpeFailure& f) {
       throw NumericalError(name() + ": the pressure solve did not converge at step " + std::to_string(steps_ + 1) +
-                           ", t = " + fmt(t + dt) + " s: relative residual " + fmt(f.result.relative_residual) +
-                           " after " + std::to_string(f.result.iterations) + " iterations (tolerance " +
-                           fmt(opt_.ppe_tolerance) + ", " + std::to_string(f.result.unknowns) +
-                           " unknowns); set ppe.on_failure to \"retry\" to retry with smaller steps");
+                           ", t = " + fmt(t + dt) + " s: " + describe(f.result, opt_.ppe_tolerance) +
+                           "; set ppe.on_failure to \"retry\" to retry with smaller steps");
     }
   } else {
     // Retry: restore the start of the step and take 2^k equal sub-steps.
