@@ -250,6 +250,7 @@ void MpsModule::step(double t, double dt) {
     // Retry: restore the start of the step and take 2^k equal sub-steps.
     State start;
     save_state(start);
+    const std::int64_t step_number = steps_ + 1;
     for (int level = 0;; ++level) {
       const int pieces = 1 << level;
       try {
@@ -262,10 +263,9 @@ void MpsModule::step(double t, double dt) {
         break;
       } catch (const PpeFailure& f) {
         if (level >= opt_.max_retries)
-          throw NumericalError(name() + ": the pressure solve did not converge at t = " + fmt(t + dt) +
-                               " s even with the step divided by " + std::to_string(pieces) + ": relative residual " +
-                               fmt(f.result.relative_residual) + " after " + std::to_string(f.result.iterations) +
-                               " iterations");
+          throw NumericalError(name() + ": the pressure solve did not converge at step " + std::to_string(step_number) +
+                               ", t = " + fmt(t + dt) + " s, even with the step divided by " + std::to_string(pieces) +
+                               ": " + describe(f.result, opt_.ppe_tolerance));
         const auto keep_retries = retries_;
         restore_state(start);
         retries_ = keep_retries;
