@@ -1,0 +1,151 @@
+// Determinism (issue 3, item 8): the same run twice with two threads gives bitwise-identical
+// snapshots and series, and the result does not depend on the thread count either (every
+// OpenMP loop of the module is a gather over rows or an order-free max/sum of integers; the CG
+// products are row-parallel, its dot products serial). The run: a coarse dam break (200 fluid
+// particles, 0.1 s, collisions and a moving free surface), in this process.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "slosh/framework/case.hpp"
+#include "slosh/framework/hdf5.hpp"
+#include "slosh/framework/kernel.hpp"
+#include "slosh/mps/mps_module.hpp"
+#include "slosh/mps/neighbours.hpp"
+#include "test_support.hpp"
+#include "xdmf_check.hpp"
+
+namespace fw = slosh::framework;
+namespace h5 = fw::h5;
+using fw::Json;
+using slosh::test::TempDir;
+
+namespace {
+
+struct Outcome {
+  std::string dir;
+  slosh::mps::ParticleSet particles;
+  std::int64_t steps = 0;
+};
+
+Outcome run_dam_break(const TempDir& tmp, const std::string& tag, int threads,
+                      const std::vector<std::string>& extra = {}) {
+  Json raw = fw::read_json_file(slosh::test::source_path("cases/dam_break.json"));
+  for (const std::string& s :
+       std::vector<std::string>{"modules[fluid].particle_spacing=0.0146", "simulation.end_time=0.1",
+        "simulation.snapshot_interval=0.05", "simulation.threads=" + std::to_string(threads)})
+    fw::apply_override(raw, s);
+  for (const auto& s : extra) fw::apply_override(raw, s);
+  Outcome o;
+  o.dir = tmp / tag;
+  fw::RunOptions opt;
+  opt.output_dir = o.dir;
+  opt.quiet = true;
+  const int saved = omp_get_max_threads();
+  {
+    fw::Simulation sim(fw::resolve_case(raw), opt);
+    EXPECT_EQ(sim.run(), fw::ExitCode::completed);
+    const auto& m = dynamic_cast<const slosh::mps::MpsModule&>(sim.module("fluid"));
+    o.particles = m.particles();
+    o.steps = m.steps();
+  }
+  omp_set_num_threads(saved);
+  return o;
+}
+
+void expect_same_particles(const slosh::mps::ParticleSet& a, const slosh::mps::ParticleSet& b,
+                           const std::string& what) {
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, va, vb] :
+       {std::tuple{"x", &a.x, &b.x}, {"y", &a.y, &b.y}, {"u", &a.u, &b.u}, {"v", &a.v, &b.v},
+        {"p", &a.p, &b.p}, {"n", &a.n, &b.n}}) {
+    std::size_t differ = 0, first = va->size();
+    for (std::size_t i = 0; i < va->size(); ++i)
+      if (std::memcmp(&(*va)[i], &(*vb)[i], sizeof(double)) != 0) {
+        if (differ++ == 0) first = i;
+      }
+    EXPECT_EQ(differ, 0u) << what << ": " << name << " differs at " << differ
+                          << " particles, the first " << first;
+  }
+}
+
+void expect_same_outputs(const std::string& a, const std::string& b) {
+  for (const char* f : {"diagnostics.csv", "sensors.csv", "loads.csv", "front.csv"})
+    EXPECT_EQ(slosh::test::read_text(a + "/" + f), slosh::test::read_text(b + "/" + f)) << f;
+  const auto ga = slosh::test::check_xdmf(a + "/fluid.xdmf");
+  const auto gb = slosh::test::check_xdmf(b + "/fluid.xdmf");
+  ASSERT_EQ(ga.size(), gb.size());
+  ASSERT_EQ(ga.size(), 3u);  // t = 0, 0.05, 0.1
+  for (std::size_t k = 0; k < ga.size(); ++k) {
+    ASSERT_EQ(ga[k].attributes, gb[k].attributes);
+    auto fa = h5::open_file_read(a + "/" + ga[k].file);
+    auto fb = h5::open_file_read(b + "/" + gb[k].file);
+    std::vector<std::string> names = ga[k].attributes;
+    names.push_back("position");
+    for (const auto& name : names) {
+      if (name == "kind" || name == "free_surface" || name == "id") {
+        EXPECT_EQ(h5::read_int32(fa, name), h5::read_int32(fb, name)) << name;
+      } else {
+        const auto va = h5::read_doubles(fa, name), vb = h5::read_doubles(fb, name);
+        ASSERT_EQ(va.size(), vb.size()) << name;
+        EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)), 0)
+            << name << " of snapshot " << k;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST(MpsDeterminism, TheSameRunTwiceWithTwoThreadsIsBitwiseEqual) {
+  TempDir tmp("mps-determinism");
+  const auto a = run_dam_break(tmp, "a", 2);
+  const auto b = run_dam_break(tmp, "b", 2);
+  ASSERT_GT(a.steps, 10);
+  EXPECT_EQ(a.steps, b.steps);
+  expect_same_particles(a.particles, b.particles, "two runs, 2 threads");
+  expect_same_outputs(a.dir, b.dir);
+}
+
+TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRun) {
+  TempDir tmp("mps-threads");
+  const auto one = run_dam_break(tmp, "one", 1);
+  const auto two = run_dam_break(tmp, "two", 2);
+  EXPECT_EQ(one.steps, two.steps);
+  expect_same_particles(one.particles, two.particles, "1 against 2 threads");
+  expect_same_outputs(one.dir, two.dir);
+}
+
+TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRunWithTheOtherSolverAndGuard) {
+  // Classic MPS (standard gradient with minima, standard source and Laplacian), incomplete
+  // Cholesky, dynamic stabilisation: the other code paths of the step.
+  const std::vector<std::string> other{"modules[fluid].preset=mps",
+                                       "modules[fluid].ppe.preconditioner=incomplete_cholesky",
+                                       "modules[fluid].close_particles.guard=dynamic_stabilisation"};
+  TempDir tmp("mps-threads-other");
+  const auto one = run_dam_break(tmp, "one", 1, other);
+  const auto two = run_dam_break(tmp, "two", 2, other);
+  EXPECT_EQ(one.steps, two.steps);
+  expect_same_particles(one.particles, two.particles, "1 against 2 threads, other options");
+  expect_same_outputs(one.dir, two.dir);
+}
+
+TEST(MpsDeterminism, NeighbourListsOfAModuleStateDoNotDependOnTheThreadCount) {
+  // The search on the particles of a run (clustered, with walls), not a uniform cloud.
+  TempDir tmp("mps-threads-search");
+  const auto run = run_dam_break(tmp, "a", 1);
+  slosh::mps::NeighbourSearch search;
+  slosh::mps::NeighbourList one, two;
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  search.build(run.particles, run.particles.solved(), 0.0146 * 3.3, one);
+  omp_set_num_threads(2);
+  search.build(run.particles, run.particles.solved(), 0.0146 * 3.3, two);
+  omp_set_num_threads(saved);
+  EXPECT_EQ(one.offset, two.offset);
+  EXPECT_EQ(one.index, two.index);
+  EXPECT_GT(one.pairs(), 20 * run.particles.solved());
+}
