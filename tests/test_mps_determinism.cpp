@@ -2,7 +2,8 @@
 // snapshots and series, and the result does not depend on the thread count either (every
 // OpenMP loop of the module is a gather over rows or an order-free max/sum of integers; the CG
 // products are row-parallel, its dot products serial). The run: a coarse dam break (200 fluid
-// particles, 0.1 s, collisions and a moving free surface), in this process.
+// particles, 0.1 s, collisions and a moving free surface); the particles compared are those of
+// the last snapshot, which holds the module's state bitwise (tests/test_snapshots.cpp).
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -10,49 +11,58 @@
 #include <string>
 #include <vector>
 
-#include "slosh/framework/case.hpp"
 #include "slosh/framework/hdf5.hpp"
-#include "slosh/framework/kernel.hpp"
-#include "slosh/mps/mps_module.hpp"
 #include "slosh/mps/neighbours.hpp"
 #include "test_support.hpp"
 #include "xdmf_check.hpp"
 
-namespace fw = slosh::framework;
-namespace h5 = fw::h5;
-using fw::Json;
+namespace h5 = slosh::framework::h5;
 using slosh::test::TempDir;
 
 namespace {
 
 struct Outcome {
   std::string dir;
-  slosh::mps::ParticleSet particles;
+  slosh::mps::ParticleSet particles;  ///< from the last snapshot
   std::int64_t steps = 0;
 };
 
+/// Runs the case as a subprocess (its idle OpenMP threads sleep rather than spin, which on a
+/// shared machine made in-process two-thread runs twenty times slower) and reads the particles
+/// of its last snapshot back.
 Outcome run_dam_break(const TempDir& tmp, const std::string& tag, int threads,
                       const std::vector<std::string>& extra = {}) {
-  Json raw = fw::read_json_file(slosh::test::source_path("cases/dam_break.json"));
-  for (const std::string& s :
-       std::vector<std::string>{"modules[fluid].particle_spacing=0.0146", "simulation.end_time=0.1",
-        "simulation.snapshot_interval=0.05", "simulation.threads=" + std::to_string(threads)})
-    fw::apply_override(raw, s);
-  for (const auto& s : extra) fw::apply_override(raw, s);
   Outcome o;
   o.dir = tmp / tag;
-  fw::RunOptions opt;
-  opt.output_dir = o.dir;
-  opt.quiet = true;
-  const int saved = omp_get_max_threads();
-  {
-    fw::Simulation sim(fw::resolve_case(raw), opt);
-    EXPECT_EQ(sim.run(), fw::ExitCode::completed);
-    const auto& m = dynamic_cast<const slosh::mps::MpsModule&>(sim.module("fluid"));
-    o.particles = m.particles();
-    o.steps = m.steps();
+  std::vector<std::string> argv{SLOSH_BINARY, "run",
+                                slosh::test::source_path("cases/dam_break.json"), "--out", o.dir,
+                                "--quiet"};
+  for (const std::string& s :
+       std::vector<std::string>{"modules[fluid].particle_spacing=0.0146", "simulation.end_time=0.1",
+                                "simulation.snapshot_interval=0.05",
+                                "simulation.threads=" + std::to_string(threads)}) {
+    argv.push_back("--set");
+    argv.push_back(s);
   }
-  omp_set_num_threads(saved);
+  for (const auto& s : extra) {
+    argv.push_back("--set");
+    argv.push_back(s);
+  }
+  const auto r = slosh::test::run_process(argv, tmp / tag);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  o.steps = slosh::test::read_json(o.dir + "/summary.json").at("steps").get<std::int64_t>();
+  const auto grids = slosh::test::check_xdmf(o.dir + "/fluid.xdmf");
+  auto f = h5::open_file_read(o.dir + "/" + grids.back().file);
+  const auto pos = h5::read_doubles(f, "position"), vel = h5::read_doubles(f, "velocity");
+  const auto p = h5::read_doubles(f, "pressure"), n = h5::read_doubles(f, "number_density");
+  const auto kind = h5::read_int32(f, "kind");
+  auto& ps = o.particles;
+  for (std::size_t i = 0; i < kind.size(); ++i) {
+    ps.add(pos[3 * i], pos[3 * i + 1], static_cast<slosh::mps::Kind>(kind[i]), vel[3 * i],
+           vel[3 * i + 1], p[i]);
+    ps.n[i] = n[i];
+  }
+  ps.group_by_kind(false);  // already in kind order: this sets the counts
   return o;
 }
 
