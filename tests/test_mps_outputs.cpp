@@ -23,6 +23,7 @@ namespace {
 
 constexpr double kL0 = 0.01, kRho = 998.2, kG = 9.81;
 constexpr double kH = 0.1, kA = 0.06;  // column height and width [m]
+constexpr double kBreadth = 0.7, kOx = 0.1, kOy = 0.05;  // [m]
 
 struct SensorDef {
   const char* name;
@@ -65,7 +66,9 @@ Json column_case(int steps) {
                {"fluid_blocks", {{{"x", {0.0, kA}}, {"y", {0.0, kH}}}}}}},
              {"sensors", sensors},
              {"gauges", gauges},
-             {"front", true}}}}};
+             {"front", true},
+             {"breadth", kBreadth},
+             {"reference_point", {kOx, kOy}}}}}};
 }
 
 struct Sample {
@@ -173,6 +176,15 @@ TEST(MpsOutputs, SensorsGaugesAndFrontAtTheStartAndAfterSteps) {
   EXPECT_NEAR(gauges.numbers("edge [m]").front(), kH, 1e-15);
   EXPECT_EQ(gauges.numbers("dry [m]").front(), 0.0);
   EXPECT_NEAR(fronts.numbers("front_x [m]").front(), kA, 1e-15);
+
+  // The load at t0, at rest: the walls carry the weight of the water, rho g V b downward, and its
+  // moment about O is that of the weight at the column's centroid (formulation.md, section 7).
+  const auto loads = slosh::test::read_csv(dir / "loads.csv");
+  const double weight = kRho * kG * kA * kH * kBreadth;
+  EXPECT_NEAR(loads.numbers("force_y [N]").front(), -weight, 1e-12 * weight);
+  EXPECT_NEAR(loads.numbers("force_x [N]").front(), 0.0, 1e-12 * weight);
+  EXPECT_NEAR(loads.numbers("force_y_tank [N]").front(), -weight, 1e-12 * weight);
+  EXPECT_NEAR(loads.numbers("moment [N m]").front(), -weight * (0.5 * kA - kOx), 1e-12 * weight);
 
   // After the steps: the same rules on the module's particles as they are now.
   const auto now = module_state(m);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -220,6 +221,58 @@ TEST(Scene, HydrostaticInitialPressure) {
                                          {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
                                          {"initial_pressure", "zero"}}}});
   for (std::size_t i = 0; i < zero.particles.size(); ++i) ASSERT_EQ(zero.particles.p[i], 0.0);
+}
+
+TEST(Scene, StandingWaveInitialVelocitiesFollowLinearTheory) {
+  // eta = a cos(k (x - x0)) sin(omega t), omega^2 = g k tanh(k h), k = n pi / (x1 - x0): at t = 0
+  // the surface is flat and u = grad phi, phi = (a omega / (k sinh k h)) cosh(k (y - y0))
+  // cos(k (x - x0)). The uniform initial_velocity adds to it.
+  const double a = 0.004, x0 = 0.0, x1 = 0.2, h = 0.1;
+  for (int mode : {1, 2}) {
+    const Json wave = {{"amplitude", a}, {"mode", mode}};
+    const auto sc = scene_of({{"scene",
+                               {{"tank", tank(0.2, 0.15)},
+                                {"initial_velocity", {0.05, -0.02}},
+                                {"fluid_blocks", {{{"x", {x0, x1}}, {"y", {0.0, h}},
+                                                   {"standing_wave", wave}}}}}}});
+    const auto& ps = sc.particles;
+    const double k = mode * std::numbers::pi / (x1 - x0);
+    const double omega = std::sqrt(kG * k * std::tanh(k * h));
+    const double c = a * omega / std::sinh(k * h);
+    double vmax = 0.0;
+    for (std::size_t i = 0; i < ps.fluid; ++i) {
+      const double x = ps.x[i] - x0, y = ps.y[i];
+      ASSERT_NEAR(ps.u[i], 0.05 - c * std::cosh(k * y) * std::sin(k * x), 1e-15) << i;
+      ASSERT_NEAR(ps.v[i], -0.02 + c * std::sinh(k * y) * std::cos(k * x), 1e-15) << i;
+      vmax = std::max(vmax, std::abs(ps.v[i] + 0.02));
+    }
+    // The kinematic surface condition: at y = h, v = d(eta)/dt = a omega cos(k x); the top row,
+    // whose nearest centres are l0/2 below the surface and l0/2 from the wall, reaches it times
+    // sinh(k (h - l0/2)) / sinh(k h) cos(k l0 / 2).
+    EXPECT_LE(vmax, a * omega);
+    EXPECT_NEAR(vmax,
+                a * omega * std::sinh(k * (h - 0.5 * kL0)) / std::sinh(k * h) *
+                    std::cos(0.5 * k * kL0),
+                1e-15);
+    EXPECT_EQ(ps.fluid, 200u);  // a flat surface: every cell
+  }
+}
+
+TEST(Scene, SurfaceWavePerturbsTheTopAtCellCentres) {
+  // The top follows y1 + a cos(k (x - x0)): a cell is fluid when its centre lies below it.
+  const double a = 0.015, wl = 0.4, y1 = 0.06;
+  const auto sc = scene_of({{"scene",
+                             {{"tank", tank(0.2, 0.15)},
+                              {"fluid_blocks",
+                               {{{"x", {0.0, 0.2}}, {"y", {0.0, y1}},
+                                 {"surface_wave", {{"amplitude", a}, {"wavelength", wl}}}}}}}}});
+  std::map<long, int> column;  // cells per column
+  for (std::size_t i = 0; i < sc.particles.fluid; ++i) ++column[std::lround(sc.particles.x[i] / kL0 - 0.5)];
+  ASSERT_EQ(column.size(), 20u);
+  for (const auto& [c, count] : column) {
+    const double x = (c + 0.5) * kL0, top = y1 + a * std::cos(2.0 * std::numbers::pi / wl * x);
+    EXPECT_EQ(count, static_cast<int>(std::ceil(top / kL0 - 0.5))) << c;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
