@@ -20,16 +20,14 @@ inline mps::ParticleSet square_lattice(int nx, int ny, double l0,
                                        mps::Kind kind = mps::Kind::fluid) {
   mps::ParticleSet ps;
   for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i)
-      ps.add((i - 0.5 * (nx - 1)) * l0, (j - 0.5 * (ny - 1)) * l0, kind);
+    for (int i = 0; i < nx; ++i) ps.add((i - 0.5 * (nx - 1)) * l0, (j - 0.5 * (ny - 1)) * l0, kind);
   ps.group_by_kind(true);
   return ps;
 }
 
 /// The same lattice with every particle moved by a uniform random offset in
 /// [-jitter, jitter]^2 (fixed seed: the test is deterministic).
-inline mps::ParticleSet jittered_lattice(int nx, int ny, double l0, double jitter,
-                                         unsigned seed) {
+inline mps::ParticleSet jittered_lattice(int nx, int ny, double l0, double jitter, unsigned seed) {
   auto ps = square_lattice(nx, ny, l0);
   std::mt19937_64 gen(seed);
   std::uniform_real_distribution<double> d(-jitter, jitter);
@@ -42,8 +40,7 @@ inline mps::ParticleSet jittered_lattice(int nx, int ny, double l0, double jitte
 
 /// Neighbour lists of every particle row [0, rows) within `cutoff` (the O(N^2) reference, so the
 /// operator tests do not depend on the cell search).
-inline mps::NeighbourList neighbours(const mps::ParticleSet& ps, double cutoff,
-                                     std::size_t rows) {
+inline mps::NeighbourList neighbours(const mps::ParticleSet& ps, double cutoff, std::size_t rows) {
   return mps::brute_force_neighbours(ps, rows, cutoff);
 }
 inline mps::NeighbourList neighbours(const mps::ParticleSet& ps, double cutoff) {

@@ -34,13 +34,12 @@ Outcome run_dam_break(const TempDir& tmp, const std::string& tag, int threads,
                       const std::vector<std::string>& extra = {}) {
   Outcome o;
   o.dir = tmp / tag;
-  std::vector<std::string> argv{SLOSH_BINARY, "run",
-                                slosh::test::source_path("cases/dam_break.json"), "--out", o.dir,
-                                "--quiet"};
-  for (const std::string& s :
-       std::vector<std::string>{"modules[fluid].particle_spacing=0.0146", "simulation.end_time=0.1",
-                                "simulation.snapshot_interval=0.05",
-                                "simulation.threads=" + std::to_string(threads)}) {
+  std::vector<std::string> argv{
+      SLOSH_BINARY, "run", slosh::test::source_path("cases/dam_break.json"),
+      "--out",      o.dir, "--quiet"};
+  for (const std::string& s : std::vector<std::string>{
+           "modules[fluid].particle_spacing=0.0146", "simulation.end_time=0.1",
+           "simulation.snapshot_interval=0.05", "simulation.threads=" + std::to_string(threads)}) {
     argv.push_back("--set");
     argv.push_back(s);
   }
@@ -69,9 +68,12 @@ Outcome run_dam_break(const TempDir& tmp, const std::string& tag, int threads,
 void expect_same_particles(const slosh::mps::ParticleSet& a, const slosh::mps::ParticleSet& b,
                            const std::string& what) {
   ASSERT_EQ(a.size(), b.size());
-  for (const auto& [name, va, vb] :
-       {std::tuple{"x", &a.x, &b.x}, {"y", &a.y, &b.y}, {"u", &a.u, &b.u}, {"v", &a.v, &b.v},
-        {"p", &a.p, &b.p}, {"n", &a.n, &b.n}}) {
+  for (const auto& [name, va, vb] : {std::tuple{"x", &a.x, &b.x},
+                                     {"y", &a.y, &b.y},
+                                     {"u", &a.u, &b.u},
+                                     {"v", &a.v, &b.v},
+                                     {"p", &a.p, &b.p},
+                                     {"n", &a.n, &b.n}}) {
     std::size_t differ = 0, first = va->size();
     for (std::size_t i = 0; i < va->size(); ++i)
       if (std::memcmp(&(*va)[i], &(*vb)[i], sizeof(double)) != 0) {
@@ -108,39 +110,38 @@ void expect_same_outputs(const std::string& a, const std::string& b) {
   }
 }
 
-}  // namespace
-
-TEST(MpsDeterminism, TheSameRunTwiceWithTwoThreadsIsBitwiseEqual) {
-  TempDir tmp("mps-determinism");
-  const auto a = run_dam_break(tmp, "a", 2);
-  const auto b = run_dam_break(tmp, "b", 2);
+/// Runs the case with `threads_a` and then `threads_b` threads: the same steps, particles,
+/// series and snapshots, bitwise.
+void expect_same_run(const std::string& tag, int threads_a, int threads_b,
+                     const std::vector<std::string>& extra = {}) {
+  TempDir tmp(tag);
+  const auto a = run_dam_break(tmp, "a", threads_a, extra);
+  const auto b = run_dam_break(tmp, "b", threads_b, extra);
   ASSERT_GT(a.steps, 10);
   EXPECT_EQ(a.steps, b.steps);
-  expect_same_particles(a.particles, b.particles, "two runs, 2 threads");
+  expect_same_particles(
+      a.particles, b.particles,
+      std::to_string(threads_a) + " against " + std::to_string(threads_b) + " threads");
   expect_same_outputs(a.dir, b.dir);
 }
 
+}  // namespace
+
+TEST(MpsDeterminism, TheSameRunTwiceWithTwoThreadsIsBitwiseEqual) {
+  expect_same_run("mps-determinism", 2, 2);
+}
+
 TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRun) {
-  TempDir tmp("mps-threads");
-  const auto one = run_dam_break(tmp, "one", 1);
-  const auto two = run_dam_break(tmp, "two", 2);
-  EXPECT_EQ(one.steps, two.steps);
-  expect_same_particles(one.particles, two.particles, "1 against 2 threads");
-  expect_same_outputs(one.dir, two.dir);
+  expect_same_run("mps-threads", 1, 2);
 }
 
 TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRunWithTheOtherSolverAndGuard) {
   // Classic MPS (standard gradient with minima, standard source and Laplacian), incomplete
   // Cholesky, dynamic stabilisation: the other code paths of the step.
-  const std::vector<std::string> other{"modules[fluid].preset=mps",
-                                       "modules[fluid].ppe.preconditioner=incomplete_cholesky",
-                                       "modules[fluid].close_particles.guard=dynamic_stabilisation"};
-  TempDir tmp("mps-threads-other");
-  const auto one = run_dam_break(tmp, "one", 1, other);
-  const auto two = run_dam_break(tmp, "two", 2, other);
-  EXPECT_EQ(one.steps, two.steps);
-  expect_same_particles(one.particles, two.particles, "1 against 2 threads, other options");
-  expect_same_outputs(one.dir, two.dir);
+  expect_same_run(
+      "mps-threads-other", 1, 2,
+      {"modules[fluid].preset=mps", "modules[fluid].ppe.preconditioner=incomplete_cholesky",
+       "modules[fluid].close_particles.guard=dynamic_stabilisation"});
 }
 
 TEST(MpsDeterminism, NeighbourListsOfAModuleStateDoNotDependOnTheThreadCount) {

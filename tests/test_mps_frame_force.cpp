@@ -21,10 +21,8 @@ constexpr std::uint32_t kRotationTerms =
 struct Point {
   double x, y, u, v;
 };
-const Point kPoints[] = {{0.0, 0.0, 0.0, 0.0},
-                         {0.4, 0.1, 0.3, -0.2},
-                         {-0.25, 0.6, -1.5, 0.7},
-                         {1.2, -0.3, 0.0, 2.0}};
+const Point kPoints[] = {
+    {0.0, 0.0, 0.0, 0.0}, {0.4, 0.1, 0.3, -0.2}, {-0.25, 0.6, -1.5, 0.7}, {1.2, -0.3, 0.0, 2.0}};
 
 /// formulation.md, section 7, written out term by term (R maps tank to inertial).
 struct Expected {

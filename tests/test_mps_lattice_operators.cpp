@@ -24,8 +24,8 @@ using slosh::mps::GradientOutput;
 using slosh::mps::Kind;
 using slosh::mps::LaplacianCoefficient;
 using slosh::mps::LaplacianModel;
-using slosh::mps::LatticeConstants;
 using slosh::mps::lattice_constants;
+using slosh::mps::LatticeConstants;
 using slosh::mps::ParticleSet;
 using slosh::test::interior;
 using slosh::test::neighbours;
@@ -45,8 +45,8 @@ struct HandConstants {
 HandConstants by_hand(double re_l0) {
   // The offsets of a square lattice within 3.1 l0, grouped by distance: (multiplicity, r / l0).
   const std::pair<int, double> shells[] = {
-      {4, 1.0},           {4, std::sqrt(2.0)}, {4, 2.0},  {8, std::sqrt(5.0)},
-      {4, std::sqrt(8.0)}, {4, 3.0},           {8, std::sqrt(10.0)}};
+      {4, 1.0}, {4, std::sqrt(2.0)}, {4, 2.0}, {8, std::sqrt(5.0)}, {4, std::sqrt(8.0)},
+      {4, 3.0}, {8, std::sqrt(10.0)}};
   HandConstants h;
   double r2w = 0.0;
   for (const auto& [count, r] : shells) {
@@ -60,7 +60,9 @@ HandConstants by_hand(double re_l0) {
   return h;
 }
 
-double norm(double x, double y) { return std::hypot(x, y); }
+double norm(double x, double y) {
+  return std::hypot(x, y);
+}
 
 struct Gradient {
   GradientOutput out;
@@ -111,10 +113,11 @@ TEST_P(Lattice, ConstantsMatchTheHandSums) {
   EXPECT_NEAR(other.n0, c_.n0, 1e-12 * c_.n0);
   EXPECT_NEAR(other.source_factor, c_.source_factor, 1e-12);
   EXPECT_NEAR(other.hl_laplacian_factor, c_.hl_laplacian_factor, 1e-12);
-  std::printf("re = %.1f l0: n0 = %.6f, lambda = %.6f l0^2, neighbours %g, source factor %.6f, "
-              "HL factor %.6f, flat-surface asymmetry %.6f\n",
-              re_l0_, c_.n0, c_.lambda / (kL0 * kL0), c_.neighbours, c_.source_factor,
-              c_.hl_laplacian_factor, c_.surface_asymmetry);
+  std::printf(
+      "re = %.1f l0: n0 = %.6f, lambda = %.6f l0^2, neighbours %g, source factor %.6f, "
+      "HL factor %.6f, flat-surface asymmetry %.6f\n",
+      re_l0_, c_.n0, c_.lambda / (kL0 * kL0), c_.neighbours, c_.source_factor,
+      c_.hl_laplacian_factor, c_.surface_asymmetry);
 }
 
 TEST(LatticeConstants, PublishedValues) {
@@ -270,10 +273,10 @@ TEST_P(Lattice, AsymmetryIsZeroInsideAndTheFlatSurfaceValueOnTop) {
 namespace {
 
 struct Balance {
-  double fx = 0.0, fy = 0.0;   ///< sum_i grad p_i
-  double torque = 0.0;         ///< sum_i (r_i - P) x grad p_i
-  double force_scale = 0.0;    ///< sum over pairs of |pair term|: what round-off acts on
-  double torque_scale = 0.0;   ///< sum over pairs of |r_i - P| |pair term|
+  double fx = 0.0, fy = 0.0;  ///< sum_i grad p_i
+  double torque = 0.0;        ///< sum_i (r_i - P) x grad p_i
+  double force_scale = 0.0;   ///< sum over pairs of |pair term|: what round-off acts on
+  double torque_scale = 0.0;  ///< sum over pairs of |r_i - P| |pair term|
 };
 
 Balance balance(const ParticleSet& ps, const slosh::mps::NeighbourList& nl,
@@ -335,8 +338,8 @@ TEST_P(Cloud, AntisymmetricFormsConserveMomentumAndTorque) {
       EXPECT_LE(std::abs(b.torque), kSumRoundOff * b.torque_scale)
           << slosh::mps::to_string(form) << " about (" << px << ", " << py << ")";
       if (px == 0.0)
-        std::printf("re = %.1f l0, %s: |sum F| / scale = %.1e, |torque| / scale = %.1e\n",
-                    re_l0_, slosh::mps::to_string(form), norm(b.fx, b.fy) / b.force_scale,
+        std::printf("re = %.1f l0, %s: |sum F| / scale = %.1e, |torque| / scale = %.1e\n", re_l0_,
+                    slosh::mps::to_string(form), norm(b.fx, b.fy) / b.force_scale,
                     std::abs(b.torque) / b.torque_scale);
     }
   }
@@ -349,8 +352,8 @@ TEST_P(Cloud, TheOtherFormsDoNot) {
   for (auto form : {GradientForm::standard, GradientForm::cmps_min_i}) {
     const auto g = gradient(ps_, nl_, form, c_, p_);
     const auto b = balance(ps_, nl_, c_, g.out, p_, 0.0, 0.0);
-    std::printf("re = %.1f l0, %s: |sum F| / scale = %.2e\n", re_l0_,
-                slosh::mps::to_string(form), norm(b.fx, b.fy) / b.force_scale);
+    std::printf("re = %.1f l0, %s: |sum F| / scale = %.2e\n", re_l0_, slosh::mps::to_string(form),
+                norm(b.fx, b.fy) / b.force_scale);
     EXPECT_GT(norm(b.fx, b.fy), 1e-4 * b.force_scale) << slosh::mps::to_string(form);
   }
 }

@@ -22,7 +22,7 @@ using slosh::test::TempDir;
 namespace {
 
 constexpr double kL0 = 0.01, kRho = 998.2, kG = 9.81;
-constexpr double kH = 0.1, kA = 0.06;  // column height and width [m]
+constexpr double kH = 0.1, kA = 0.06;                    // column height and width [m]
 constexpr double kBreadth = 0.7, kOx = 0.1, kOy = 0.05;  // [m]
 
 struct SensorDef {

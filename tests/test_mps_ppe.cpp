@@ -41,7 +41,8 @@ System make_system(int nx, int ny, int floating, const LaplacianCoefficient& lap
     for (int i = 0; i < nx; ++i) s.ps.add((i + 0.5) * kL0, (j + 0.5) * kL0, Kind::fluid);
   s.grounded = s.ps.size();
   for (int j = 0; j < floating; ++j)
-    for (int i = 0; i < floating; ++i) s.ps.add(1.0 + (i + 0.5) * kL0, (j + 0.5) * kL0, Kind::fluid);
+    for (int i = 0; i < floating; ++i)
+      s.ps.add(1.0 + (i + 0.5) * kL0, (j + 0.5) * kL0, Kind::fluid);
   s.ps.group_by_kind(true);
   s.nl = slosh::test::neighbours(s.ps, kRe, s.ps.solved());
   const double top = ny * kL0;
@@ -69,7 +70,8 @@ System make_system(int nx, int ny, int floating, const LaplacianCoefficient& lap
 }
 
 /// |b - A p| / |b| over the unknowns, recomputed here: b = -source, (A p)_i = -lap(p)_i.
-double true_residual(const System& s, const std::vector<double>& p, const LaplacianCoefficient& lap) {
+double true_residual(const System& s, const std::vector<double>& p,
+                     const LaplacianCoefficient& lap) {
   double r2 = 0.0, b2 = 0.0;
   for (std::size_t i = 0; i < s.ps.size(); ++i) {
     if (s.surface[i]) continue;
@@ -133,10 +135,11 @@ TEST(Ppe, ManufacturedSourceIsSolvedToTheToleranceAsked) {
           ASSERT_EQ(ps.p[i], 0.0);
         }
       }
-      std::printf("%s Laplacian, tolerance %.0e: %d iterations, residual %.2e (recomputed %.2e), "
-                  "error %.2e\n",
-                  model == LaplacianModel::hl ? "HL" : "standard", tol, r.iterations,
-                  r.relative_residual, res, err);
+      std::printf(
+          "%s Laplacian, tolerance %.0e: %d iterations, residual %.2e (recomputed %.2e), "
+          "error %.2e\n",
+          model == LaplacianModel::hl ? "HL" : "standard", tol, r.iterations, r.relative_residual,
+          res, err);
     }
   }
 }

@@ -50,8 +50,8 @@ Scene scene_of(const Json& module_fields, const std::string& file = {}) {
 }
 
 Json tank(double length, double height, int walls = 2, int dummies = 2) {
-  return {{"length", length}, {"height", height}, {"wall_layers", walls},
-          {"dummy_layers", dummies}};
+  return {
+      {"length", length}, {"height", height}, {"wall_layers", walls}, {"dummy_layers", dummies}};
 }
 Json block(double x0, double x1, double y0, double y1) {
   return {{"x", {x0, x1}}, {"y", {y0, y1}}};
@@ -61,7 +61,8 @@ Json block(double x0, double x1, double y0, double y1) {
 std::set<std::pair<long, long>> keys(const ParticleSet& ps, Kind k) {
   std::set<std::pair<long, long>> s;
   for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == k) s.insert({std::lround(ps.x[i] / (0.5 * kL0)), std::lround(ps.y[i] / (0.5 * kL0))});
+    if (ps.kind[i] == k)
+      s.insert({std::lround(ps.x[i] / (0.5 * kL0)), std::lround(ps.y[i] / (0.5 * kL0))});
   return s;
 }
 
@@ -107,8 +108,9 @@ std::string error_text(const std::function<void()>& fn) {
 TEST(Scene, TankLayersAndFilledCorners) {
   for (const auto& [walls, dummies] : {std::pair{2, 2}, {1, 3}, {3, 0}}) {
     const int nx = 10, ny = 8, t = walls + dummies;
-    const auto sc = scene_of({{"scene", {{"tank", tank(nx * kL0, ny * kL0, walls, dummies)},
-                                         {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.05)}}}}});
+    const auto sc = scene_of({{"scene",
+                               {{"tank", tank(nx * kL0, ny * kL0, walls, dummies)},
+                                {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.05)}}}}});
     const auto& ps = sc.particles;
     // Closed rectangular rings: (nx + 2k)(ny + 2k) - nx ny particles within k layers.
     auto ring = [&](int k) { return (nx + 2 * k) * (ny + 2 * k) - nx * ny; };
@@ -144,9 +146,10 @@ TEST(Scene, TankLayersAndFilledCorners) {
 }
 
 TEST(Scene, FluidBlocksSitAtCellCentres) {
-  const auto sc = scene_of({{"scene", {{"tank", tank(0.1, 0.08)},
-                                       {"fluid_blocks", {block(0.02, 0.07, 0.01, 0.04),
-                                                         block(0.08, 0.1, 0.0, 0.02)}}}}});
+  const auto sc = scene_of(
+      {{"scene",
+        {{"tank", tank(0.1, 0.08)},
+         {"fluid_blocks", {block(0.02, 0.07, 0.01, 0.04), block(0.08, 0.1, 0.0, 0.02)}}}}});
   const auto& ps = sc.particles;
   std::set<std::pair<long, long>> want;  // keys of x0 + (i + 1/2) l0, y0 + (j + 1/2) l0
   for (int j = 0; j < 3; ++j)
@@ -164,8 +167,8 @@ TEST(Scene, FluidBlocksSitAtCellCentres) {
 }
 
 TEST(Scene, ABlockLargerThanTheTankIsClippedWithAWarning) {
-  const auto sc = scene_of({{"scene", {{"tank", tank(0.1, 0.08)},
-                                       {"fluid_blocks", {block(-0.05, 0.15, 0.0, 0.03)}}}}});
+  const auto sc = scene_of(
+      {{"scene", {{"tank", tank(0.1, 0.08)}, {"fluid_blocks", {block(-0.05, 0.15, 0.0, 0.03)}}}}});
   EXPECT_EQ(sc.particles.fluid, 30u);  // the 10 x 3 cells inside, of 20 x 3
   ASSERT_EQ(sc.warnings.size(), 1u);
   EXPECT_NE(sc.warnings[0].find("30 fluid particle(s) outside the tank"), std::string::npos)
@@ -176,11 +179,12 @@ TEST(Scene, ObstacleHasWallSurfaceLayersDummyInsideAndNoFluid) {
   // A 6 x 8 cell obstacle standing on the floor of a 20 x 15 tank filled 10 cells deep. With two
   // wall layers the cells 2 or more cells deep (2 x 4 of them) are dummy.
   const Json o = {{"x", {0.06, 0.12}}, {"y", {0.0, 0.08}}};
-  const auto with = scene_of({{"scene", {{"tank", tank(0.2, 0.15)},
-                                         {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
-                                         {"obstacles", {o}}}}});
-  const auto without = scene_of({{"scene", {{"tank", tank(0.2, 0.15)},
-                                            {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}}}}});
+  const auto with = scene_of({{"scene",
+                               {{"tank", tank(0.2, 0.15)},
+                                {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
+                                {"obstacles", {o}}}}});
+  const auto without = scene_of(
+      {{"scene", {{"tank", tank(0.2, 0.15)}, {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}}}}});
   const auto& ps = with.particles;
   EXPECT_EQ(without.particles.fluid, 200u);
   EXPECT_EQ(ps.fluid, 200u - 48u);
@@ -210,16 +214,18 @@ TEST(Scene, HydrostaticInitialPressure) {
   // p = rho g (H - y) below the surface of each column, H the block's top; the columns above an
   // obstacle too (they hang from the same free surface). Walls start at 0.
   const Json o = {{"x", {0.06, 0.12}}, {"y", {0.0, 0.04}}};
-  const auto sc = scene_of({{"scene", {{"tank", tank(0.2, 0.15)},
-                                       {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
-                                       {"obstacles", {o}}}}});
+  const auto sc = scene_of({{"scene",
+                             {{"tank", tank(0.2, 0.15)},
+                              {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
+                              {"obstacles", {o}}}}});
   const auto& ps = sc.particles;
   for (std::size_t i = 0; i < ps.fluid; ++i)
     ASSERT_NEAR(ps.p[i], kRho * kG * (0.1 - ps.y[i]), 1e-12 * kRho * kG) << i;
   for (std::size_t i = ps.fluid; i < ps.size(); ++i) ASSERT_EQ(ps.p[i], 0.0) << i;
-  const auto zero = scene_of({{"scene", {{"tank", tank(0.2, 0.15)},
-                                         {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
-                                         {"initial_pressure", "zero"}}}});
+  const auto zero = scene_of({{"scene",
+                               {{"tank", tank(0.2, 0.15)},
+                                {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.1)}},
+                                {"initial_pressure", "zero"}}}});
   for (std::size_t i = 0; i < zero.particles.size(); ++i) ASSERT_EQ(zero.particles.p[i], 0.0);
 }
 
@@ -230,11 +236,11 @@ TEST(Scene, StandingWaveInitialVelocitiesFollowLinearTheory) {
   const double a = 0.004, x0 = 0.0, x1 = 0.2, h = 0.1;
   for (int mode : {1, 2}) {
     const Json wave = {{"amplitude", a}, {"mode", mode}};
-    const auto sc = scene_of({{"scene",
-                               {{"tank", tank(0.2, 0.15)},
-                                {"initial_velocity", {0.05, -0.02}},
-                                {"fluid_blocks", {{{"x", {x0, x1}}, {"y", {0.0, h}},
-                                                   {"standing_wave", wave}}}}}}});
+    const auto sc = scene_of(
+        {{"scene",
+          {{"tank", tank(0.2, 0.15)},
+           {"initial_velocity", {0.05, -0.02}},
+           {"fluid_blocks", {{{"x", {x0, x1}}, {"y", {0.0, h}}, {"standing_wave", wave}}}}}}});
     const auto& ps = sc.particles;
     const double k = mode * std::numbers::pi / (x1 - x0);
     const double omega = std::sqrt(kG * k * std::tanh(k * h));
@@ -250,10 +256,10 @@ TEST(Scene, StandingWaveInitialVelocitiesFollowLinearTheory) {
     // whose nearest centres are l0/2 below the surface and l0/2 from the wall, reaches it times
     // sinh(k (h - l0/2)) / sinh(k h) cos(k l0 / 2).
     EXPECT_LE(vmax, a * omega);
-    EXPECT_NEAR(vmax,
-                a * omega * std::sinh(k * (h - 0.5 * kL0)) / std::sinh(k * h) *
-                    std::cos(0.5 * k * kL0),
-                1e-15);
+    EXPECT_NEAR(
+        vmax,
+        a * omega * std::sinh(k * (h - 0.5 * kL0)) / std::sinh(k * h) * std::cos(0.5 * k * kL0),
+        1e-15);
     EXPECT_EQ(ps.fluid, 200u);  // a flat surface: every cell
   }
 }
@@ -264,10 +270,12 @@ TEST(Scene, SurfaceWavePerturbsTheTopAtCellCentres) {
   const auto sc = scene_of({{"scene",
                              {{"tank", tank(0.2, 0.15)},
                               {"fluid_blocks",
-                               {{{"x", {0.0, 0.2}}, {"y", {0.0, y1}},
+                               {{{"x", {0.0, 0.2}},
+                                 {"y", {0.0, y1}},
                                  {"surface_wave", {{"amplitude", a}, {"wavelength", wl}}}}}}}}});
   std::map<long, int> column;  // cells per column
-  for (std::size_t i = 0; i < sc.particles.fluid; ++i) ++column[std::lround(sc.particles.x[i] / kL0 - 0.5)];
+  for (std::size_t i = 0; i < sc.particles.fluid; ++i)
+    ++column[std::lround(sc.particles.x[i] / kL0 - 0.5)];
   ASSERT_EQ(column.size(), 20u);
   for (const auto& [c, count] : column) {
     const double x = (c + 0.5) * kL0, top = y1 + a * std::cos(2.0 * std::numbers::pi / wl * x);
@@ -383,8 +391,9 @@ TEST(ParticleFile, CsvErrorsNameTheFileAndTheRow) {
   ParticleSet ps;
   const auto msg = error_text([&] { slosh::mps::read_particle_file(file, ps); });
   EXPECT_NE(msg.find(file + ": CSV header needs a column \"kind\""), std::string::npos) << msg;
-  EXPECT_NE(error_text([&] { slosh::mps::read_particle_file(dir / "absent.csv", ps); })
-                .find("absent.csv: no such particle file"),
+  EXPECT_NE(error_text([&] {
+              slosh::mps::read_particle_file(dir / "absent.csv", ps);
+            }).find("absent.csv: no such particle file"),
             std::string::npos);
 }
 
@@ -455,7 +464,7 @@ TEST(ParticleFile, ASceneFromAFileAlone) {
   const auto sc = scene_of({{"scene", {{"file", "cup.csv"}}}}, dir / "cup.csv");
   const auto& ps = sc.particles;
   EXPECT_FALSE(sc.has_tank);
-  EXPECT_EQ(ps.fluid, 20u);  // 5 x 4
+  EXPECT_EQ(ps.fluid, 20u);            // 5 x 4
   EXPECT_EQ(ps.wall + ps.dummy, 81u);  // 11 x 11 minus the 5 x 4 fluid and 5 x 4 empty cells
   for (std::size_t i = 0; i < ps.fluid; ++i) {
     EXPECT_EQ(ps.u[i], 0.25);
@@ -468,9 +477,9 @@ TEST(ParticleFile, ASceneFromAFileAlone) {
 // Configuration errors of the mps block, with their JSON paths.
 
 TEST(MpsConfig, ABlockWithHighNotAboveLowIsRejectedWithItsPath) {
-  for (const auto& [x, y, key] :
-       {std::tuple{Json{0.05, 0.05}, Json{0.0, 0.02}, "x"}, {Json{0.05, 0.0}, Json{0.0, 0.02}, "x"},
-        {Json{0.0, 0.05}, Json{0.02, 0.01}, "y"}}) {
+  for (const auto& [x, y, key] : {std::tuple{Json{0.05, 0.05}, Json{0.0, 0.02}, "x"},
+                                  {Json{0.05, 0.0}, Json{0.0, 0.02}, "x"},
+                                  {Json{0.0, 0.05}, Json{0.02, 0.01}, "y"}}) {
     const Json fields = {{"scene",
                           {{"tank", tank(0.1, 0.08)},
                            {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.02), {{"x", x}, {"y", y}}}}}}};
@@ -488,20 +497,22 @@ TEST(MpsConfig, ABlockWithHighNotAboveLowIsRejectedWithItsPath) {
 
 TEST(MpsConfig, AnEmptyFluidBlockIsRejectedWithItsPath) {
   // Thinner than one spacing: no cell centre inside.
-  const Json alone = {{"scene", {{"tank", tank(0.1, 0.08)},
-                                 {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.004)}}}}};
+  const Json alone = {
+      {"scene", {{"tank", tank(0.1, 0.08)}, {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.004)}}}}};
   auto e = config_error([&] { build_run(alone); });
   EXPECT_EQ(e.path(), "modules[fluid].scene.fluid_blocks[0]") << e.what();
   // Beside a good block, the empty one is named too (not silently dropped).
-  const Json beside = {{"scene", {{"tank", tank(0.1, 0.08)},
-                                  {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.02),
-                                                    block(0.02, 0.025, 0.03, 0.06)}}}}};
+  const Json beside = {
+      {"scene",
+       {{"tank", tank(0.1, 0.08)},
+        {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.02), block(0.02, 0.025, 0.03, 0.06)}}}}};
   e = config_error([&] { build_run(beside); });
   EXPECT_EQ(e.path(), "modules[fluid].scene.fluid_blocks[1]") << e.what();
   // Wholly outside the tank: the same.
-  const Json outside = {{"scene", {{"tank", tank(0.1, 0.08)},
-                                   {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.02),
-                                                     block(0.2, 0.3, 0.0, 0.02)}}}}};
+  const Json outside = {
+      {"scene",
+       {{"tank", tank(0.1, 0.08)},
+        {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.02), block(0.2, 0.3, 0.0, 0.02)}}}}};
   e = config_error([&] { build_run(outside); });
   EXPECT_EQ(e.path(), "modules[fluid].scene.fluid_blocks[1]") << e.what();
 }
@@ -510,16 +521,15 @@ TEST(MpsConfig, ASensorOutsideTheTankIsRejectedWithItsPath) {
   const Json scene = {{"tank", tank(0.1, 0.08)}, {"fluid_blocks", {block(0.0, 0.1, 0.0, 0.02)}}};
   const Json ok = {{"name", "floor"}, {"position", {0.05, 0.0}}};
   for (const Json& pos : {Json{0.2, 0.0}, Json{0.05, -0.05}, Json{-0.03, 0.04}}) {
-    const Json fields = {{"scene", scene},
-                         {"sensors", {ok, {{"name", "far"}, {"position", pos}}}}};
+    const Json fields = {{"scene", scene}, {"sensors", {ok, {{"name", "far"}, {"position", pos}}}}};
     const auto e = config_error([&] { build_run(fields); });
     EXPECT_EQ(e.path(), "modules[fluid].sensors[1].position") << e.what();
     EXPECT_NE(std::string(e.what()).find("inside the tank or on its walls"), std::string::npos)
         << e.what();
   }
   // On the walls (within the radius of the wall surface) is fine.
-  EXPECT_NO_THROW(build_run({{"scene", scene},
-                             {"sensors", {ok, {{"name", "corner"}, {"position", {0.1, 0.08}}}}}}));
+  EXPECT_NO_THROW(build_run(
+      {{"scene", scene}, {"sensors", {ok, {{"name", "corner"}, {"position", {0.1, 0.08}}}}}}));
 }
 
 TEST(MpsConfig, NeitherTankNorFileIsRejected) {
