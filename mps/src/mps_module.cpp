@@ -80,6 +80,12 @@ MpsModule::MpsModule(const framework::ModuleSetup& setup)
 
 void MpsModule::initialize(double t0) {
   time_ = t0;
+  // The first step's Courant limit must see the initial velocities (an initial_velocity, a
+  // standing wave), not only those of steps taken. The step's own formula, so that a restart,
+  // which restored the same value, keeps it bitwise.
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < ps_.fluid; ++i) v2 = std::max(v2, ps_.u[i] * ps_.u[i] + ps_.v[i] * ps_.v[i]);
+  max_speed_ = std::max(max_speed_, std::sqrt(v2));
   auto& log = *context().log;
   for (const auto& w : scene_.warnings) log.warning(name() + ": " + w);
   log.info(name() + ": " + std::to_string(ps_.fluid) + " fluid, " + std::to_string(ps_.wall) + " wall, " +
