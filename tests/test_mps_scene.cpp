@@ -495,6 +495,24 @@ TEST(MpsConfig, ABlockWithHighNotAboveLowIsRejectedWithItsPath) {
             "modules[fluid].scene.obstacles[0].x");
 }
 
+TEST(MpsConfig, OverlappingBlocksAreRejectedWithTheirPaths) {
+  // Two blocks sharing cells would put two particles in one place: the first PPE then failed
+  // with a residual of 1e18 and no word about the cause.
+  const Json base = block(0.0, 0.1, 0.0, 0.05);
+  for (const Json& other : {block(0.05, 0.1, 0.0, 0.03), block(0.02, 0.03, 0.01, 0.02),
+                            block(-0.05, 0.15, 0.04, 0.06)}) {
+    const Json fields = {{"scene", {{"tank", tank(0.1, 0.08)}, {"fluid_blocks", {base, other}}}}};
+    const auto e = config_error([&] { (void)resolved_block(fields); });
+    EXPECT_EQ(e.path(), "modules[0].scene.fluid_blocks[1]") << e.what();
+    EXPECT_NE(std::string(e.what()).find("fluid_blocks[0]"), std::string::npos) << e.what();
+  }
+  // Blocks that touch along an edge are fine: their cells are distinct.
+  const Json touching = {
+      {"scene",
+       {{"tank", tank(0.1, 0.08)}, {"fluid_blocks", {base, block(0.0, 0.1, 0.05, 0.07)}}}}};
+  EXPECT_EQ(scene_of(touching).particles.fluid, 70u);
+}
+
 TEST(MpsConfig, AnEmptyFluidBlockIsRejectedWithItsPath) {
   // Thinner than one spacing: no cell centre inside.
   const Json alone = {

@@ -174,6 +174,19 @@ void complete_mps_config(Json& b, const std::string& path) {
     for (const char* k : {"x", "y"})
       if (!(blk.at(k)[1].get<double>() > blk.at(k)[0].get<double>()))
         throw ConfigError(bp + "." + k, "[low, high] with high > low", blk.at(k).dump());
+    // Overlapping blocks would put two particles in one place (an infinite weight, a singular
+    // pressure equation): the blocks must not share any area.
+    for (std::size_t j = 0; j < i; ++j) {
+      const auto& o = scene["fluid_blocks"][j];
+      auto apart = [&](const char* k) {
+        return !(blk.at(k)[0].get<double>() < o.at(k)[1].get<double>() &&
+                 o.at(k)[0].get<double>() < blk.at(k)[1].get<double>());
+      };
+      if (!apart("x") && !apart("y"))
+        throw ConfigError(bp, "a block that does not overlap another (fluid_blocks[" + std::to_string(j) + "] is x " +
+                                  o.at("x").dump() + ", y " + o.at("y").dump() + ")",
+                          "x " + blk.at("x").dump() + ", y " + blk.at("y").dump());
+    }
   }
   std::vector<std::string> names;
   for (std::size_t i = 0; i < b.at("sensors").size(); ++i) {
