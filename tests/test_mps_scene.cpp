@@ -513,6 +513,31 @@ TEST(MpsConfig, OverlappingBlocksAreRejectedWithTheirPaths) {
   EXPECT_EQ(scene_of(touching).particles.fluid, 70u);
 }
 
+TEST(MpsConfig, ObstaclesOutsideTheTankOrOverlappingAreRejectedWithTheirPaths) {
+  // Either would put two solid particles in one place: the first PPE failed with a NaN residual.
+  auto obstacles = [](const Json& list) {
+    return Json{{"scene",
+                 {{"tank", tank(0.2, 0.1)},
+                  {"fluid_blocks", {block(0.0, 0.2, 0.0, 0.05)}},
+                  {"obstacles", list}}}};
+  };
+  const Json into_floor = {{{"x", {0.08, 0.12}}, {"y", {-0.02, 0.04}}}};
+  EXPECT_EQ(config_error([&] { build_run(obstacles(into_floor)); }).path(),
+            "modules[fluid].scene.obstacles[0]");
+  const Json overlapping = {{{"x", {0.02, 0.06}}, {"y", {0.0, 0.04}}},
+                            {{"x", {0.05, 0.09}}, {"y", {0.0, 0.02}}}};
+  const auto e = config_error([&] { build_run(obstacles(overlapping)); });
+  EXPECT_EQ(e.path(), "modules[fluid].scene.obstacles[1]");
+  EXPECT_NE(std::string(e.what()).find("obstacles[0]"), std::string::npos) << e.what();
+  // Touching the floor and each other is fine: every cell is filled once.
+  const Json touching = {{{"x", {0.02, 0.06}}, {"y", {0.0, 0.04}}},
+                         {{"x", {0.06, 0.1}}, {"y", {0.0, 0.02}}}};
+  const auto sc = scene_of(obstacles(touching));
+  EXPECT_EQ(keys(sc.particles, Kind::wall).size() + keys(sc.particles, Kind::dummy).size(),
+            sc.particles.wall + sc.particles.dummy);  // no two in one cell
+  EXPECT_EQ(sc.particles.fluid, 100u - 16u - 8u);
+}
+
 TEST(MpsConfig, AnEmptyFluidBlockIsRejectedWithItsPath) {
   // Thinner than one spacing: no cell centre inside.
   const Json alone = {

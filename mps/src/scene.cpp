@@ -19,6 +19,12 @@ using framework::Json;
 
 namespace {
 
+std::string text_of(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 /// Cells of size l0 along [a, b): count, warning when (b - a) is not a whole number of cells.
 long cells(double a, double b, double l0, const std::string& what, std::vector<std::string>& warn) {
   const double c = (b - a) / l0;
@@ -229,6 +235,19 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
     if (r.x1 - r.x0 < l0 || r.y1 - r.y0 < l0)
       throw ConfigError(op, "a rectangle at least one particle spacing (" + std::to_string(l0) + " m) thick",
                         o.dump());
+    // Solid cells are filled once: an obstacle reaching into the tank's walls or into another
+    // obstacle would put two particles in one place (an infinite weight, a NaN pressure solve).
+    const auto& in = sc.interior;
+    if (sc.has_tank && (r.x0 < in.x0 || r.x1 > in.x1 || r.y0 < in.y0 || r.y1 > in.y1))
+      throw ConfigError(op, "a rectangle inside the tank, [" + text_of(in.x0) + ", " + text_of(in.x1) + "] x [" +
+                                text_of(in.y0) + ", " + text_of(in.y1) + "] m (an obstacle may touch the walls)",
+                        o.dump());
+    for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
+      const auto& q = sc.obstacles[k];
+      if (r.x0 < q.x1 && q.x0 < r.x1 && r.y0 < q.y1 && q.y0 < r.y1)
+        throw ConfigError(op, "a rectangle that does not overlap obstacles[" + std::to_string(k) + "] (they may touch)",
+                          o.dump());
+    }
     add_obstacle(sc, r, l0, W);
   }
   const auto& v0 = scene.at("initial_velocity");
@@ -278,7 +297,7 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
         const auto& blk = scene["fluid_blocks"][b];
         throw ConfigError(sp + ".fluid_blocks[" + std::to_string(b) + "]",
                           "a block that holds at least one particle inside the tank and outside the obstacles "
-                          "(particles sit at cell centres, l0 = " + std::to_string(l0) + " m)",
+                          "(particles sit at cell centres, l0 = " + text_of(l0) + " m)",
                           "x " + blk.at("x").dump() + ", y " + blk.at("y").dump());
       }
     from_file = std::move(kept_file);
