@@ -210,3 +210,41 @@ TEST(MpsOutputs, SensorsGaugesAndFrontAtTheStartAndAfterSteps) {
     EXPECT_EQ(summary.at(s.name).at("peak").get<double>(), *std::max_element(v.begin(), v.end()));
   }
 }
+
+TEST(MpsOutputs, AGaugeBelowTheOriginOfAFileScene) {
+  // A scene from a particle file has no tank and its own coordinates: a cup of water whose
+  // surface is at y = -0.16 m. The gauge reads that elevation (not "dry"), the front x_max + l0/2.
+  TempDir dir("mps-outputs-file");
+  std::string text = "x,y,kind\n";
+  const double x0 = -0.5, y0 = -0.2;  // the cup's inner bottom-left corner
+  for (int j = -4; j < 8; ++j)
+    for (int i = -4; i < 10; ++i) {
+      const bool solid = i < 0 || i > 5 || j < 0;
+      if (!solid && j > 3) continue;
+      const char* kind = !solid ? "fluid" : (i < -2 || i > 7 || j < -2) ? "dummy" : "wall";
+      text += std::to_string(x0 + (i + 0.5) * kL0) + "," + std::to_string(y0 + (j + 0.5) * kL0) +
+              "," + kind + "\n";
+    }
+  slosh::test::write_text(dir / "cup.csv", text);
+  const Json raw = {
+      {"description", "outputs test: a cup from a file"},
+      {"simulation",
+       {{"end_time", 1.0}, {"max_steps", 1}, {"snapshot_interval", 0.0}, {"threads", 1}}},
+      {"modules",
+       {{{"name", "fluid"},
+         {"type", "mps"},
+         {"particle_spacing", kL0},
+         {"scene", {{"file", dir / "cup.csv"}}},
+         {"gauges", {{{"name", "middle"}, {"x", x0 + 0.03}}}},
+         {"front", true}}}}};
+  fw::RunOptions o;
+  o.output_dir = dir / "out";
+  o.quiet = true;
+  fw::Simulation sim(fw::resolve_case(raw), o);
+  ASSERT_EQ(sim.run(), fw::ExitCode::completed);
+  const auto gauges = slosh::test::read_csv(dir / "out/gauges.csv");
+  const auto fronts = slosh::test::read_csv(dir / "out/front.csv");
+  // The file's coordinates are printed with 6 decimals: exact to 1e-6 m.
+  EXPECT_NEAR(gauges.numbers("middle [m]").front(), y0 + 4 * kL0, 1e-6);
+  EXPECT_NEAR(fronts.numbers("front_x [m]").front(), x0 + 6 * kL0, 1e-6);
+}

@@ -553,10 +553,11 @@ void MpsModule::record(double t) {
   if (gauges_csv_) {
     std::vector<double> row{t};
     for (const auto& g : opt_.gauges) {
-      double top = -1.0;
+      // A scene from a file may lie below y = 0: no sentinel elevation, dry is "no particle".
+      double top = -std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < ps_.fluid; ++i)
         if (std::abs(ps_.x[i] - g.x) < g.half_width) top = std::max(top, ps_.y[i]);
-      row.push_back(top < 0.0 ? 0.0 : top + 0.5 * opt_.l0);
+      row.push_back(std::isfinite(top) ? top + 0.5 * opt_.l0 : 0.0);
     }
     gauges_csv_->row(row);
   }
