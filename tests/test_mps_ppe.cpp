@@ -10,8 +10,12 @@
 #include <vector>
 
 #include "mps_test_support.hpp"
+#include "slosh/framework/case.hpp"
+#include "slosh/framework/kernel.hpp"
+#include "slosh/mps/mps_module.hpp"
 #include "slosh/mps/ppe.hpp"
 #include "slosh/mps/weight.hpp"
+#include "test_support.hpp"
 
 using slosh::mps::Kind;
 using slosh::mps::LaplacianCoefficient;
@@ -173,41 +177,47 @@ TEST(Ppe, AClusterWithNoFreeSurfaceIsRegularisedAndCounted) {
   ASSERT_TRUE(r.converged);
   EXPECT_EQ(r.floating_clusters, 1u);
   for (double p : ps.p) ASSERT_TRUE(std::isfinite(p));
-  // The block with a free surface is solved as if alone; the floating one, whose source is
-  // consistent (a Laplacian), is solved up to a constant, and the shift of 1e-6 of the diagonal
-  // leaves a residual of that order.
+  // The block with a free surface is solved as if alone. The floating one, whose source is
+  // consistent (a Laplacian), is solved up to a constant, chosen so that its lowest pressure is
+  // 0 (a free surface's); the shift of 1e-6 of the diagonal leaves an error of that order.
   EXPECT_LE(error(s, ps.p, 0, s.grounded), 1e-7);
-  double mean_p = 0.0, mean_e = 0.0;
-  const auto nf = static_cast<double>(ps.size() - s.grounded);
+  double low_p = 1e300, low_e = 1e300;
   for (std::size_t i = s.grounded; i < ps.size(); ++i) {
-    mean_p += ps.p[i] / nf;
-    mean_e += s.exact[i] / nf;
+    low_p = std::min(low_p, ps.p[i]);
+    low_e = std::min(low_e, s.exact[i]);
   }
+  EXPECT_EQ(low_p, 0.0);
   for (std::size_t i = s.grounded; i < ps.size(); ++i)
-    ASSERT_NEAR(ps.p[i] - mean_p, s.exact[i] - mean_e, 1e-3 * 300.0) << i;
+    ASSERT_NEAR(ps.p[i], s.exact[i] - low_e, 1e-4 * 300.0) << i;
 
-  // A source that is not consistent (a uniform compression of the drop) still gives a finite
-  // answer.
+  // A source that is not consistent (a uniform compression of the drop, which a closed cluster
+  // cannot have) is solved for its consistent part: the same answer as the source with its
+  // cluster mean removed, not a uniform pressure of order 1/shift.
   auto inconsistent = make_system(16, 14, 6, lap);
+  auto consistent = inconsistent;
   for (std::size_t i = inconsistent.grounded; i < inconsistent.ps.size(); ++i)
-    inconsistent.source[i] = -1e5;
-  slosh::mps::PressureSolver solver2;
+    inconsistent.source[i] += -1e5;
+  slosh::mps::PressureSolver solver2, solver3;
   const auto r2 = solver2.solve(inconsistent.ps, inconsistent.nl, inconsistent.surface,
-                                inconsistent.source, lap, options(1e-10));
+                                inconsistent.source, lap, options(1e-12));
+  const auto r3 = solver3.solve(consistent.ps, consistent.nl, consistent.surface, consistent.source,
+                                lap, options(1e-12));
   EXPECT_TRUE(r2.converged);
   EXPECT_EQ(r2.floating_clusters, 1u);
-  for (double p : inconsistent.ps.p) ASSERT_TRUE(std::isfinite(p));
+  ASSERT_TRUE(r3.converged);
+  for (std::size_t i = 0; i < inconsistent.ps.size(); ++i)
+    ASSERT_NEAR(inconsistent.ps.p[i], consistent.ps.p[i], 1e-6 * 300.0) << i;
 
-  // Without the regularisation the inconsistent system has no solution: CG cannot converge.
-  // (This is what the shift is for; it shows the test above can fail.)
+  // With the source made consistent, the shift is not what makes the system solvable: without
+  // it CG converges to the same pressures (the shift keeps A definite for the preconditioner).
   auto bare = make_system(16, 14, 6, lap);
-  for (std::size_t i = bare.grounded; i < bare.ps.size(); ++i) bare.source[i] = -1e5;
-  auto o = options(1e-10);
+  auto o = options(1e-12);
   o.singular_regularisation = 0.0;
-  o.ppe_max_iterations = 400;
-  slosh::mps::PressureSolver solver3;
-  const auto r3 = solver3.solve(bare.ps, bare.nl, bare.surface, bare.source, lap, o);
-  EXPECT_FALSE(r3.converged);
+  slosh::mps::PressureSolver solver4;
+  const auto r4 = solver4.solve(bare.ps, bare.nl, bare.surface, bare.source, lap, o);
+  EXPECT_TRUE(r4.converged);
+  for (std::size_t i = 0; i < bare.ps.size(); ++i)
+    ASSERT_NEAR(bare.ps.p[i], consistent.ps.p[i], 1e-3 * 300.0) << i;
 }
 
 TEST(Ppe, AnIsolatedParticleNotOnTheSurfaceIsAClusterOfOne) {
@@ -253,4 +263,54 @@ TEST(Ppe, IncompleteCholeskyGivesTheSameAnswerInFewerIterations) {
   EXPECT_LT(ri.iterations, rj.iterations);
   std::printf("30 x 30 block: Jacobi %d iterations, incomplete Cholesky %d\n", rj.iterations,
               ri.iterations);
+}
+
+TEST(Ppe, AClosedTankFullOfWaterRunsWithItsFloatingClusterCounted) {
+  // A tank filled to the lid has no free surface: at the start the whole system is one cluster
+  // without a Dirichlet particle. Every such solve is regularised and counted, and the level of
+  // the pressure is that of a surface at the lid (it used to grow by ~15 kPa a step, 15 rho g H,
+  // and push the particles through the walls within three steps).
+  namespace fw = slosh::framework;
+  const double height = 0.1;
+  const fw::Json raw = {
+      {"description", "a closed tank full of water"},
+      {"simulation",
+       {{"end_time", 1.0}, {"max_steps", 5}, {"snapshot_interval", 0.0}, {"threads", 1}}},
+      {"modules",
+       {{{"name", "fluid"},
+         {"type", "mps"},
+         {"particle_spacing", kL0},
+         {"scene",
+          {{"tank", {{"length", 0.1}, {"height", height}}},
+           {"fluid_blocks", {{{"x", {0.0, 0.1}}, {"y", {0.0, height}}}}}}}}}}};
+  slosh::test::TempDir dir("mps-full-tank");
+  fw::RunOptions o;
+  o.output_dir = dir.path().string();
+  o.quiet = true;
+  fw::Simulation sim(fw::resolve_case(raw), o);
+  ASSERT_EQ(sim.run(), fw::ExitCode::completed) << sim.summary().at("end_reason");
+  const auto& ppe = sim.summary().at("ppe");
+  EXPECT_EQ(ppe.at("solves"), 5);
+  EXPECT_EQ(ppe.at("floating_cluster_solves"), 5);
+  EXPECT_LE(ppe.at("max_relative_residual").get<double>(), ppe.at("tolerance").get<double>());
+  const auto& m = dynamic_cast<const slosh::mps::MpsModule&>(sim.module("fluid"));
+  const auto& ps = m.particles();
+  double low = 1e300, bottom = 0.0;
+  int bottom_count = 0;
+  for (std::size_t i = 0; i < ps.solved(); ++i) low = std::min(low, ps.p[i]);
+  for (std::size_t i = 0; i < ps.fluid; ++i)
+    if (ps.y[i] < kL0) {
+      bottom += ps.p[i];
+      ++bottom_count;
+    }
+  bottom /= bottom_count;
+  EXPECT_EQ(low, 0.0);  // the cluster's lowest pressure
+  // The floor row carries about rho g H: a loose band, because the HS source and the HL
+  // Laplacian are off by their lattice factors and five steps are no settled state (measured
+  // 1.01 rho g H); the level error this guards against was 15 times rho g H and growing.
+  const double rgh = 998.2 * 9.81 * height;
+  EXPECT_GT(bottom, 0.4 * rgh);
+  EXPECT_LT(bottom, 1.5 * rgh);
+  std::printf("full closed tank after 5 steps: floor row %.0f Pa = %.2f rho g H\n", bottom,
+              bottom / rgh);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -129,7 +130,11 @@ int jacobi_pcg(const int* ptr, const int* col, const double* val, int n, const d
 std::size_t PressureSolver::regularise_floating(std::size_t m, double shift) {
   // Union-find over the matrix graph; a cluster with no row touching a Dirichlet particle makes
   // A singular (formulation.md, section 6). Such a cluster gets a small diagonal shift (an
-  // artificial compressibility) and is counted.
+  // artificial compressibility) and is counted. Its source must also be consistent: A has zero
+  // row sums there, so only a b of zero sum over the cluster has a solution, and the shift would
+  // turn the rest (a net compression, which a closed cluster cannot have) into a uniform pressure
+  // of order 1/shift. The cluster mean of b is removed; its pressure level is set after the
+  // solve (floating_level).
   parent_.resize(m);
   std::iota(parent_.begin(), parent_.end(), 0);
   const int* outer = a_.outerIndexPtr();
@@ -146,6 +151,8 @@ std::size_t PressureSolver::regularise_floating(std::size_t m, double shift) {
     if (grounded_[r]) root_grounded[find_root(parent_, static_cast<int>(r))] = 1;
   std::size_t floating = 0;
   std::vector<std::uint8_t> counted(m, 0);
+  std::vector<double> sum(m, 0.0), count(m, 0.0);
+  floating_root_.assign(m, -1);
   double* val = a_.valuePtr();
   for (std::size_t r = 0; r < m; ++r) {
     const int root = find_root(parent_, static_cast<int>(r));
@@ -154,10 +161,28 @@ std::size_t PressureSolver::regularise_floating(std::size_t m, double shift) {
       counted[root] = 1;
       ++floating;
     }
+    floating_root_[r] = root;
+    sum[static_cast<std::size_t>(root)] += b_[static_cast<Eigen::Index>(r)];
+    count[static_cast<std::size_t>(root)] += 1.0;
     for (int k = outer[r]; k < outer[r + 1]; ++k)
       if (inner[k] == static_cast<int>(r)) val[k] *= (1.0 + shift);
   }
+  for (std::size_t r = 0; r < m; ++r)
+    if (const int root = floating_root_[r]; root >= 0)
+      b_[static_cast<Eigen::Index>(r)] -= sum[static_cast<std::size_t>(root)] / count[static_cast<std::size_t>(root)];
   return floating;
+}
+
+void PressureSolver::floating_level(std::size_t m) {
+  // A floating cluster's pressure is known up to a constant; the gradient forms with p_i + p_j
+  // are not blind to it. Its lowest pressure is set to 0, the pressure of the free surface it
+  // would have if the detection had found one (a drop, or a tank filled to the lid).
+  std::vector<double> low(m, std::numeric_limits<double>::infinity());
+  for (std::size_t r = 0; r < m; ++r)
+    if (const int root = floating_root_[r]; root >= 0)
+      low[static_cast<std::size_t>(root)] = std::min(low[static_cast<std::size_t>(root)], x_[static_cast<Eigen::Index>(r)]);
+  for (std::size_t r = 0; r < m; ++r)
+    if (const int root = floating_root_[r]; root >= 0) x_[static_cast<Eigen::Index>(r)] -= low[static_cast<std::size_t>(root)];
 }
 
 PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
@@ -273,6 +298,7 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
     Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
     run(cg);
   }
+  if (res.floating_clusters > 0) floating_level(static_cast<std::size_t>(m));
   res.solve_seconds = seconds_since(t1);
   for (std::size_t i = 0; i < rows; ++i)
     if (unknown_[i] >= 0) ps.p[i] = x_[unknown_[i]];

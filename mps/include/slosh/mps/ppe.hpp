@@ -33,6 +33,7 @@ class PressureSolver {
  private:
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
   std::size_t regularise_floating(std::size_t unknowns, double shift);
+  void floating_level(std::size_t unknowns);
   Matrix a_;
   Eigen::VectorXd b_, x_;
   std::vector<int> unknown_;  ///< particle -> unknown index, -1 for Dirichlet / not solved
@@ -40,6 +41,7 @@ class PressureSolver {
   std::vector<std::uint8_t> grounded_;
   std::vector<int> parent_;
   std::vector<double> work_;  ///< CG vectors r, z, p, q
+  std::vector<int> floating_root_;  ///< unknown -> root of its floating cluster, -1 if grounded
 };
 
 }  // namespace slosh::mps
