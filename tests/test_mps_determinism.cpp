@@ -1,12 +1,17 @@
 // Determinism (issue 3, item 8): the same run twice with two threads gives bitwise-identical
-// snapshots and series, and the result does not depend on the thread count either (every
-// OpenMP loop of the module is a gather over rows or an order-free max/sum of integers; the CG
-// products are row-parallel, its dot products serial). The run: a coarse dam break (200 fluid
-// particles, 0.1 s, collisions and a moving free surface); the particles compared are those of
-// the last snapshot, which holds the module's state bitwise (tests/test_snapshots.cpp).
+// snapshots and series. Between one and two threads: every OpenMP loop of the step is a gather
+// over rows or an order-free max or integer sum, so with the serial incomplete-Cholesky solve
+// the runs are bitwise equal; the Jacobi-PCG (the default) sums its dot products per thread, so
+// its last bits depend on the thread count (deterministic for a given count, which is what the
+// issue asks) and the runs differ by round-off, measured here. The run: a coarse dam break (200
+// fluid particles, 0.1 s, collisions and a moving free surface); the particles compared are
+// those of the last snapshot, which holds the module's state bitwise (tests/test_snapshots.cpp).
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -131,8 +136,38 @@ TEST(MpsDeterminism, TheSameRunTwiceWithTwoThreadsIsBitwiseEqual) {
   expect_same_run("mps-determinism", 2, 2);
 }
 
-TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRun) {
-  expect_same_run("mps-threads", 1, 2);
+TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRunWithTheSerialPreconditioner) {
+  expect_same_run("mps-threads", 1, 2, {"modules[fluid].ppe.preconditioner=incomplete_cholesky"});
+}
+
+TEST(MpsDeterminism, OneAndTwoThreadsWithJacobiDifferOnlyByRoundOff) {
+  // Not bitwise: the per-thread partial sums of the CG dot products round differently. After
+  // one step and after the 0.1 s run the measured differences were 4e-15 and 2e-14 of the
+  // largest pressure, 1e-15 and 2e-14 l0 in position; the bounds leave a factor of 1e3 to 1e4
+  // and would catch a thread-count dependence that is not round-off (a race, a lost update).
+  TempDir tmp("mps-threads-jacobi");
+  for (const auto& [steps, bound] : {std::pair{1, 1e-12}, {0, 1e-10}}) {
+    const std::string tag = steps == 1 ? "s1" : "s0";
+    const std::vector<std::string> extra{"simulation.max_steps=" + std::to_string(steps)};
+    const auto one = run_dam_break(tmp, tag + "one", 1, extra);
+    const auto two = run_dam_break(tmp, tag + "two", 2, extra);
+    ASSERT_EQ(one.steps, two.steps);
+    const auto& a = one.particles;
+    const auto& b = two.particles;
+    ASSERT_EQ(a.size(), b.size());
+    double dp = 0.0, pmax = 0.0, dx = 0.0;
+    for (std::size_t i = 0; i < a.solved(); ++i) {
+      dp = std::max(dp, std::abs(a.p[i] - b.p[i]));
+      pmax = std::max(pmax, std::abs(a.p[i]));
+      dx = std::max({dx, std::abs(a.x[i] - b.x[i]), std::abs(a.y[i] - b.y[i])});
+    }
+    std::printf(
+        "1 against 2 threads, Jacobi-PCG, %lld steps: max |dp| / max p = %.1e, "
+        "max |dx| / l0 = %.1e\n",
+        static_cast<long long>(one.steps), dp / pmax, dx / 0.0146);
+    EXPECT_LE(dp, bound * pmax) << one.steps << " steps";
+    EXPECT_LE(dx, bound * 0.0146) << one.steps << " steps";
+  }
 }
 
 TEST(MpsDeterminism, OneAndTwoThreadsGiveTheSameRunWithTheOtherSolverAndGuard) {
