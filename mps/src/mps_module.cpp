@@ -33,6 +33,13 @@ std::string fmt(double v) {
   os << v;
   return os.str();
 }
+
+/// "relative residual R after I iterations (tolerance T, U unknowns)": what every report of a
+/// failed solve says.
+std::string describe(const PpeResult& r, double tolerance) {
+  return "relative residual " + fmt(r.relative_residual) + " after " + std::to_string(r.iterations) +
+         " iterations (tolerance " + fmt(tolerance) + ", " + std::to_string(r.unknowns) + " unknowns)";
+}
 }  // namespace
 
 MpsModule::MpsModule(const framework::ModuleSetup& setup)
@@ -73,6 +80,12 @@ MpsModule::MpsModule(const framework::ModuleSetup& setup)
 
 void MpsModule::initialize(double t0) {
   time_ = t0;
+  // The first step's Courant limit must see the initial velocities (an initial_velocity, a
+  // standing wave), not only those of steps taken. The step's own formula, so that a restart,
+  // which restored the same value, keeps it bitwise.
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < ps_.fluid; ++i) v2 = std::max(v2, ps_.u[i] * ps_.u[i] + ps_.v[i] * ps_.v[i]);
+  max_speed_ = std::max(max_speed_, std::sqrt(v2));
   auto& log = *context().log;
   for (const auto& w : scene_.warnings) log.warning(name() + ": " + w);
   log.info(name() + ": " + std::to_string(ps_.fluid) + " fluid, " + std::to_string(ps_.wall) + " wall, " +
@@ -166,7 +179,13 @@ void MpsModule::relax() {
   std::int64_t n = 0;
   while (t < duration * (1.0 - 1e-12)) {
     const double dt = std::min(max_time_step().dt, duration - t);
-    advance(dt);
+    try {
+      advance(dt);
+    } catch (const PpeFailure& f) {
+      throw NumericalError(name() + ": the pressure solve did not converge while settling the initial arrangement "
+                           "(scene.relaxation), settling step " + std::to_string(n + 1) + " at " + fmt(t + dt) +
+                           " s of " + fmt(duration) + " s: " + describe(f.result, opt_.ppe_tolerance));
+    }
     const double f = std::exp(-dt / tau);
     for (std::size_t i = 0; i < ps_.fluid; ++i) {
       ps_.u[i] *= f;
@@ -230,15 +249,14 @@ void MpsModule::step(double t, double dt) {
       advance(dt);
     } catch (const PpeFailure& f) {
       throw NumericalError(name() + ": the pressure solve did not converge at step " + std::to_string(steps_ + 1) +
-                           ", t = " + fmt(t + dt) + " s: relative residual " + fmt(f.result.relative_residual) +
-                           " after " + std::to_string(f.result.iterations) + " iterations (tolerance " +
-                           fmt(opt_.ppe_tolerance) + ", " + std::to_string(f.result.unknowns) +
-                           " unknowns); set ppe.on_failure to \"retry\" to retry with smaller steps");
+                           ", t = " + fmt(t + dt) + " s: " + describe(f.result, opt_.ppe_tolerance) +
+                           "; set ppe.on_failure to \"retry\" to retry with smaller steps");
     }
   } else {
     // Retry: restore the start of the step and take 2^k equal sub-steps.
     State start;
     save_state(start);
+    const std::int64_t step_number = steps_ + 1;
     for (int level = 0;; ++level) {
       const int pieces = 1 << level;
       try {
@@ -251,10 +269,9 @@ void MpsModule::step(double t, double dt) {
         break;
       } catch (const PpeFailure& f) {
         if (level >= opt_.max_retries)
-          throw NumericalError(name() + ": the pressure solve did not converge at t = " + fmt(t + dt) +
-                               " s even with the step divided by " + std::to_string(pieces) + ": relative residual " +
-                               fmt(f.result.relative_residual) + " after " + std::to_string(f.result.iterations) +
-                               " iterations");
+          throw NumericalError(name() + ": the pressure solve did not converge at step " + std::to_string(step_number) +
+                               ", t = " + fmt(t + dt) + " s, even with the step divided by " + std::to_string(pieces) +
+                               ": " + describe(f.result, opt_.ppe_tolerance));
         const auto keep_retries = retries_;
         restore_state(start);
         retries_ = keep_retries;
@@ -537,10 +554,11 @@ void MpsModule::record(double t) {
   if (gauges_csv_) {
     std::vector<double> row{t};
     for (const auto& g : opt_.gauges) {
-      double top = -1.0;
+      // A scene from a file may lie below y = 0: no sentinel elevation, dry is "no particle".
+      double top = -std::numeric_limits<double>::infinity();
       for (std::size_t i = 0; i < ps_.fluid; ++i)
         if (std::abs(ps_.x[i] - g.x) < g.half_width) top = std::max(top, ps_.y[i]);
-      row.push_back(top < 0.0 ? 0.0 : top + 0.5 * opt_.l0);
+      row.push_back(std::isfinite(top) ? top + 0.5 * opt_.l0 : 0.0);
     }
     gauges_csv_->row(row);
   }

@@ -19,6 +19,12 @@ using framework::Json;
 
 namespace {
 
+std::string text_of(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 /// Cells of size l0 along [a, b): count, warning when (b - a) is not a whole number of cells.
 long cells(double a, double b, double l0, const std::string& what, std::vector<std::string>& warn) {
   const double c = (b - a) / l0;
@@ -132,6 +138,9 @@ void read_particle_file(const std::string& file, ParticleSet& ps) {
   const auto ext = lower(fs::path(file).extension().string());
   if (ext == ".h5" || ext == ".hdf5") {
     auto f = framework::h5::open_file_read(file);
+    for (const char* need : {"position", "kind"})
+      if (H5Lexists(f, need, H5P_DEFAULT) <= 0)
+        throw FileError(file, std::string("no dataset `") + need + "` (position: N x 2 or N x 3; kind: N of 0 fluid, 1 wall, 2 dummy)");
     const auto shape = framework::h5::dataset_shape(f, "position");
     if (shape.size() != 2 || (shape[1] != 2 && shape[1] != 3))
       throw FileError(file, "dataset `position` must be N x 2 or N x 3");
@@ -142,10 +151,17 @@ void read_particle_file(const std::string& file, ParticleSet& ps) {
     std::vector<double> vel, pres;
     if (H5Lexists(f, "velocity", H5P_DEFAULT) > 0) vel = framework::h5::read_doubles(f, "velocity");
     if (H5Lexists(f, "pressure", H5P_DEFAULT) > 0) pres = framework::h5::read_doubles(f, "pressure");
+    if (!vel.empty() && vel.size() != 2 * n && vel.size() != 3 * n)
+      throw FileError(file, "dataset `velocity` must be N x 2 or N x 3, as `position`");
+    if (!pres.empty() && pres.size() != n) throw FileError(file, "`pressure` must have one value per position");
     const std::size_t vc = vel.empty() ? 0 : vel.size() / n;
     for (std::size_t i = 0; i < n; ++i) {
-      ps.add(pos[i * c], pos[i * c + 1], parse_kind(std::to_string(kinds[i]), file),
-             vc ? vel[i * vc] : 0.0, vc ? vel[i * vc + 1] : 0.0, pres.empty() ? 0.0 : pres[i]);
+      const std::string where = file + ": row " + std::to_string(i);
+      const double x = pos[i * c], y = pos[i * c + 1];
+      const double u = vc ? vel[i * vc] : 0.0, v = vc ? vel[i * vc + 1] : 0.0, p = pres.empty() ? 0.0 : pres[i];
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(u) || !std::isfinite(v) || !std::isfinite(p))
+        throw FileError(where, "position, velocity or pressure not finite");
+      ps.add(x, y, parse_kind(std::to_string(kinds[i]), where), u, v, p);
     }
     return;
   }
@@ -181,8 +197,11 @@ void read_particle_file(const std::string& file, ParticleSet& ps) {
       if (!col.count(k)) return def;
       if (col[k] >= f.size()) throw FileError(where, std::string("missing column ") + k);
       try {
-        const double v = std::stod(f[col[k]]);
-        if (!std::isfinite(v)) throw std::invalid_argument("not finite");
+        std::size_t used = 0;
+        const double v = std::stod(f[col[k]], &used);
+        // The whole cell must be the number: "0.3abc" is not 0.3.
+        if (!std::isfinite(v) || f[col[k]].find_first_not_of(" \t\r", used) != std::string::npos)
+          throw std::invalid_argument("not finite");
         return v;
       } catch (const std::exception&) {
         throw FileError(where, std::string("column ") + k + ": not a finite number: \"" + f[col[k]] + "\"");
@@ -216,13 +235,30 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
     if (r.x1 - r.x0 < l0 || r.y1 - r.y0 < l0)
       throw ConfigError(op, "a rectangle at least one particle spacing (" + std::to_string(l0) + " m) thick",
                         o.dump());
+    // Solid cells are filled once: an obstacle reaching into the tank's walls or into another
+    // obstacle would put two particles in one place (an infinite weight, a NaN pressure solve).
+    const auto& in = sc.interior;
+    if (sc.has_tank && (r.x0 < in.x0 || r.x1 > in.x1 || r.y0 < in.y0 || r.y1 > in.y1))
+      throw ConfigError(op, "a rectangle inside the tank, [" + text_of(in.x0) + ", " + text_of(in.x1) + "] x [" +
+                                text_of(in.y0) + ", " + text_of(in.y1) + "] m (an obstacle may touch the walls)",
+                        o.dump());
+    for (std::size_t k = 0; k < sc.obstacles.size(); ++k) {
+      const auto& q = sc.obstacles[k];
+      if (r.x0 < q.x1 && q.x0 < r.x1 && r.y0 < q.y1 && q.y0 < r.y1)
+        throw ConfigError(op, "a rectangle that does not overlap obstacles[" + std::to_string(k) + "] (they may touch)",
+                          o.dump());
+    }
     add_obstacle(sc, r, l0, W);
   }
   const auto& v0 = scene.at("initial_velocity");
   const double u0 = v0[0].get<double>(), vv0 = v0[1].get<double>();
-  for (std::size_t i = 0; i < scene.at("fluid_blocks").size(); ++i)
+  const std::size_t first_block = sc.particles.size();
+  std::vector<std::size_t> block_end;  // particles [block_end[b-1], block_end[b]) are block b's
+  for (std::size_t i = 0; i < scene.at("fluid_blocks").size(); ++i) {
     add_fluid_block(sc, scene["fluid_blocks"][i], l0, gravity, sp + ".fluid_blocks[" + std::to_string(i) + "]",
                     u0, vv0);
+    block_end.push_back(sc.particles.size());
+  }
   const std::size_t generated = sc.particles.size();
   if (!file_path.empty()) read_particle_file(file_path, sc.particles);
   // Particles from a file are tagged through their (so far unused) pressure slot sign: keep a mask.
@@ -235,12 +271,17 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
     ParticleSet kept;
     std::vector<std::uint8_t> kept_file;
     std::size_t dropped = 0;
+    std::vector<std::size_t> kept_of_block(block_end.size(), 0);
     for (std::size_t i = 0; i < ps.size(); ++i) {
       bool ok = true;
       if (ps.kind[i] == Kind::fluid) {
         if (sc.has_tank && !sc.interior.contains(ps.x[i], ps.y[i])) ok = false;
         for (const auto& r : sc.obstacles)
           if (r.contains(ps.x[i], ps.y[i], -0.25 * l0)) ok = false;
+      }
+      if (ok && i >= first_block && i < generated) {
+        const auto b = static_cast<std::size_t>(std::upper_bound(block_end.begin(), block_end.end(), i) - block_end.begin());
+        ++kept_of_block[b];
       }
       if (ok) {
         kept.add(ps.x[i], ps.y[i], ps.kind[i], ps.u[i], ps.v[i], ps.p[i]);
@@ -249,6 +290,16 @@ Scene build_scene(const Json& block, double l0, double density, double gravity,
         ++dropped;
       }
     }
+    // A block that holds no particle (thinner than l0, or wholly outside the tank or inside an
+    // obstacle) is a mistake in the case, not something to drop silently.
+    for (std::size_t b = 0; b < block_end.size(); ++b)
+      if (kept_of_block[b] == 0) {
+        const auto& blk = scene["fluid_blocks"][b];
+        throw ConfigError(sp + ".fluid_blocks[" + std::to_string(b) + "]",
+                          "a block that holds at least one particle inside the tank and outside the obstacles "
+                          "(particles sit at cell centres, l0 = " + text_of(l0) + " m)",
+                          "x " + blk.at("x").dump() + ", y " + blk.at("y").dump());
+      }
     from_file = std::move(kept_file);
     if (dropped) sc.warnings.push_back(std::to_string(dropped) + " fluid particle(s) outside the tank or inside an obstacle were dropped");
     ps = std::move(kept);

@@ -35,6 +35,7 @@ class PressureSolver {
  private:
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
   std::size_t regularise_floating(std::size_t unknowns, double shift);
+  void floating_level(std::size_t unknowns);
   Matrix a_;
   Eigen::VectorXd b_, x_;
   std::vector<int> unknown_;  ///< particle -> unknown index, -1 for Dirichlet / not solved
@@ -44,6 +45,7 @@ class PressureSolver {
   std::vector<double> work_;  ///< CG vectors r, z, p, q
   AmgPreconditioner amg_;
   std::vector<double> ux_, uy_;  ///< positions of the unknowns (AMG aggregation)
+  std::vector<int> floating_root_;  ///< unknown -> root of its floating cluster, -1 if grounded
 };
 
 }  // namespace slosh::mps
