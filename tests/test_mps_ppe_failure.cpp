@@ -2,7 +2,8 @@
 // ppe.on_failure = stop the run ends with exit code 4 and a message that names the step, the
 // time, the residual and the iterations; with retry the step is retried with 2, 4, ... equal
 // sub-steps and, when the retries are exhausted, stops the same way. The case is the hydrostatic
-// tank at l0 = 0.02 m (200 fluid particles), one CG iteration allowed, tolerance 1e-12.
+// tank at l0 = 0.02 m (200 fluid particles), Jacobi-PCG, one CG iteration allowed, tolerance
+// 1e-12.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -32,6 +33,10 @@ Run run(const TempDir& dir, const std::string& tag, const std::vector<std::strin
                                 "modules[fluid].ppe.max_iterations=1",
                                 "--set",
                                 "modules[fluid].ppe.tolerance=1e-12",
+                                // At 304 unknowns the AMG hierarchy is one direct solve, which
+                                // converges in one iteration; Jacobi-PCG cannot.
+                                "--set",
+                                "modules[fluid].ppe.preconditioner=jacobi",
                                 "--set",
                                 "simulation.threads=1",
                                 "--out",
