@@ -83,3 +83,6 @@ slosh_add_test(test_rigid_state SOURCES test_rigid_state.cpp)
 slosh_add_test(test_rigid_closed_forms SOURCES test_rigid_closed_forms.cpp LABELS physics)
 slosh_add_test(test_coupling SOURCES test_coupling.cpp)
 slosh_add_test(test_spheric09_empty SOURCES test_spheric09_empty.cpp LABELS physics)
+
+# The fluid in the moving tank (issue 4: the non-inertial frame, the cases, two-way coupling).
+slosh_add_test(test_frame_terms SOURCES test_frame_terms.cpp)
