@@ -1,0 +1,164 @@
+#!/usr/bin/python3
+"""Draws a run's wall-sensor pressure against time, with a measured curve behind it.
+
+    scripts/plot_sensor.py RUN_FOLDER [--sensor S1] [--measured FILE | --no-measured]
+                           [--out FILE.png] [--until T]
+
+RUN_FOLDER is the output folder of `slosh run` (it holds sensors.csv and config.json). The PNG
+goes into the run folder (`<sensor>_pressure.png`) unless --out says otherwise. Without
+--measured, the SPHERIC test 10 lateral-water S1 record of the repository
+(cases/data/spheric10/lateral_water_1x_S1_pressure_minmax.txt) is drawn when the sensor is
+called S1. That file holds a min and a max row per 5 ms window, not in time order: its rows are
+sorted by time (stably) before they are drawn (cases/data/spheric10/README.md).
+
+The simulated pressure is drawn as written, unfiltered, in mbar as the SPHERIC document does;
+the run's sensor averaging is stated in the legend (from config.json). The four measured impact
+peaks (cases/data/spheric10/lateral_water_1x_S1_peaks.txt) are marked when the measured curve is
+the S1 record.
+
+Uses Debian's python3 (numpy, matplotlib): run it as a program, not with another python.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+S1_RECORD = os.path.join(ROOT, "cases", "data", "spheric10", "lateral_water_1x_S1_pressure_minmax.txt")
+S1_PEAKS = os.path.join(ROOT, "cases", "data", "spheric10", "lateral_water_1x_S1_peaks.txt")
+
+
+def fail(msg):
+    print("plot_sensor.py: error: " + msg, file=sys.stderr)
+    sys.exit(2)
+
+
+def read_series(file):
+    """Columns of a slosh CSV series by name (the unit in brackets stripped)."""
+    with open(file, newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows) < 2:
+        fail(file + ": no data rows")
+    names = [h.split(" [")[0] for h in rows[0]]
+    data = np.array([[float(c) for c in r] for r in rows[1:] if r], dtype=float)
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def read_measured(file):
+    """Time [s] and pressure [Pa] of a two-column text record, sorted by time.
+
+    Lines that do not start with two numbers (the URL line, the header) are skipped."""
+    t, p = [], []
+    with open(file) as f:
+        for line in f:
+            parts = line.replace(",", " ").split()
+            if len(parts) < 2:
+                continue
+            try:
+                a, b = float(parts[0]), float(parts[1])
+            except ValueError:
+                continue
+            t.append(a)
+            p.append(b)
+    if not t:
+        fail(file + ": no numeric rows")
+    t, p = np.array(t), np.array(p)
+    order = np.argsort(t, kind="stable")  # min/max pairs per window are not in time order
+    return t[order], p[order]
+
+
+def read_peaks(file):
+    peaks = []
+    if not os.path.exists(file):
+        return peaks
+    with open(file) as f:
+        for line in f:
+            if line.lstrip().startswith("#") or not line.strip():
+                continue
+            parts = line.split()
+            peaks.append((float(parts[1]), float(parts[2])))
+    return peaks
+
+
+def sensor_note(run, sensor):
+    """How the run's sensor averaged, from config.json (for the legend)."""
+    try:
+        with open(os.path.join(run, "config.json")) as f:
+            cfg = json.load(f)
+    except OSError:
+        return ""
+    for m in cfg.get("modules", []):
+        for s in m.get("sensors", []) or []:
+            if s.get("name") == sensor:
+                l0 = m.get("particle_spacing", 0.0)
+                r = s.get("radius", 0.0) or 2.0 * l0
+                return "l0 = %g mm, %s of %s particles within %g mm, unfiltered" % (
+                    1e3 * l0, s.get("average", "mean"), s.get("particles", "fluid_and_wall").replace("_", " "),
+                    1e3 * r)
+    return ""
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("run", help="output folder of a slosh run")
+    ap.add_argument("--sensor", default="S1", help="sensor column of sensors.csv (default S1)")
+    ap.add_argument("--measured", help="measured record: two columns, time [s] and pressure [Pa]")
+    ap.add_argument("--no-measured", action="store_true", help="draw the simulation alone")
+    ap.add_argument("--out", help="PNG file (default RUN/<sensor>_pressure.png)")
+    ap.add_argument("--until", type=float, help="last time drawn [s] (default: the run's end)")
+    a = ap.parse_args()
+
+    series_file = os.path.join(a.run, "sensors.csv")
+    if not os.path.exists(series_file):
+        fail(series_file + ": no such file (is " + a.run + " the output folder of a run with sensors?)")
+    sim = read_series(series_file)
+    if a.sensor not in sim:
+        fail("%s has no column %s (columns: %s)" % (series_file, a.sensor,
+                                                   ", ".join(k for k in sim if k != "time")))
+    t, p = sim["time"], sim[a.sensor]
+    until = a.until if a.until else float(t[-1])
+
+    measured = a.measured
+    if measured is None and not a.no_measured and a.sensor == "S1":
+        measured = S1_RECORD
+    fig, ax = plt.subplots(figsize=(10, 4.2))
+    if measured and not a.no_measured:
+        if not os.path.exists(measured):
+            fail(measured + ": no such file")
+        tm, pm = read_measured(measured)
+        keep = tm <= until
+        ax.plot(tm[keep], pm[keep] / 100.0, color="0.55", lw=1.0,
+                label="measured (%s, min/max per 5 ms window)" % os.path.basename(measured))
+        if os.path.abspath(measured) == os.path.abspath(S1_RECORD):
+            for k, (tp, pp) in enumerate(read_peaks(S1_PEAKS)):
+                if tp <= until:
+                    ax.plot([tp], [pp / 100.0], "v", color="0.3", ms=6,
+                            label="measured impact peaks" if k == 0 else None)
+    note = sensor_note(a.run, a.sensor)
+    ax.plot(t, p / 100.0, color="C0", lw=0.8,
+            label="simulated %s%s" % (a.sensor, " (" + note + ")" if note else ""))
+    i = int(np.argmax(p))
+    ax.plot([t[i]], [p[i] / 100.0], "o", color="C0", ms=5,
+            label="simulated peak %.1f mbar at %.3f s" % (p[i] / 100.0, t[i]))
+    ax.set_xlim(0.0, until)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("pressure [mbar]")
+    ax.set_title("%s: sensor %s" % (os.path.basename(os.path.normpath(a.run)), a.sensor))
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    fig.tight_layout()
+    out = a.out or os.path.join(a.run, "%s_pressure.png" % a.sensor)
+    fig.savefig(out, dpi=120)
+    print(out)
+
+
+if __name__ == "__main__":
+    main()
