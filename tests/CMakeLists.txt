@@ -86,3 +86,6 @@ slosh_add_test(test_spheric09_empty SOURCES test_spheric09_empty.cpp LABELS phys
 
 # The fluid in the moving tank (issue 4: the non-inertial frame, the cases, two-way coupling).
 slosh_add_test(test_frame_terms SOURCES test_frame_terms.cpp)
+slosh_add_test(test_sway_linear SOURCES test_sway_linear.cpp LABELS physics)
+slosh_add_test(test_sway_linear_long SOURCES test_sway_linear.cpp LABELS long TIMEOUT 14400)
+target_compile_definitions(test_sway_linear_long PRIVATE SLOSH_LONG_RUN)
