@@ -44,7 +44,8 @@ MpsModule::MpsModule(const framework::ModuleSetup& setup)
   const auto file = block_.at("scene").at("file").get<std::string>();
   scene_ = build_scene(block_, opt_.l0, opt_.density, opt_.gravity, path,
                        file.empty() ? std::string() : context().input_path(file));
-  ps_ = scene_.particles;
+  ps_ = std::move(scene_.particles);  // the scene keeps only its geometry and block fields
+  scene_.particles = ParticleSet{};
   const double l0 = opt_.l0;
   c_n_ = lattice_constants(opt_.re_number_density * l0, l0);
   c_g_ = lattice_constants(opt_.re_gradient * l0, l0);
@@ -320,9 +321,9 @@ void MpsModule::advance(double dt) {
   for (std::size_t i = 0; i < ns; ++i) {
     double s = 0.0;
     if (opt_.source == SourceModel::standard) {
-      s = k_std * (n_star_[i] - n0) / n0;  // Koshizuka & Oka 1996, eq. 15
+      s = k_std * (n_star_[i] - n0) / n0;  // standard source: Koshizuka & Oka 1996 (formulation.md, section 5)
     } else {
-      s = k_hs * rate_star_[i];  // HS: Khayyer & Gotoh 2009, eq. 20
+      s = k_hs * rate_star_[i];  // HS: Khayyer & Gotoh 2009 (formulation.md, section 5)
     }
     if (ecs || gamma > 0.0) {
       const double e = (ps_.n[i] - nref_[i]) / nref_[i];  // accumulated compression at step k
@@ -340,6 +341,7 @@ void MpsModule::advance(double dt) {
   last_iterations_ = pr.iterations;
   last_residual_ = pr.relative_residual;
   floating_ += static_cast<std::int64_t>(pr.floating_clusters);
+  if (pr.amg_fallback) ++amg_fallbacks_;
   if (!pr.converged) throw PpeFailure{pr};
   iteration_sum_ += pr.iterations;
   ++solves_;
@@ -353,7 +355,8 @@ void MpsModule::advance(double dt) {
   const bool minima = opt_.gradient != GradientForm::cmps_sum;
   if (minima) neighbourhood_minimum(ps_, nl_, c_g_.re * c_g_.re, ps_.p, pmin_);
   else pmin_.clear();
-  pressure_gradient(ps_, nl_, opt_.gradient, c_g_, ps_.p, pmin_, opt_.reference_x, opt_.reference_y, grad_);
+  pressure_gradient(ps_, nl_, opt_.gradient, c_g_, ps_.p, pmin_, opt_.reference_x, opt_.reference_y, grad_,
+                    !opt_.load_momentum_balance);
   double amax = 0.0, vmax = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : amax, vmax)
   for (std::size_t i = 0; i < nf; ++i) {
@@ -414,7 +417,7 @@ void MpsModule::compute_loads(double dt) {
     if (grad_.wx.size() != ps_.fluid) {
       const bool minima = opt_.gradient != GradientForm::cmps_sum;
       if (minima) neighbourhood_minimum(ps_, nl_, c_g_.re * c_g_.re, ps_.p, pmin_);
-      pressure_gradient(ps_, nl_, opt_.gradient, c_g_, ps_.p, pmin_, ox, oy, grad_);
+      pressure_gradient(ps_, nl_, opt_.gradient, c_g_, ps_.p, pmin_, ox, oy, grad_, true);
     }
     const double k = m / opt_.density;
     for (std::size_t i = 0; i < ps_.fluid; ++i) {
@@ -633,6 +636,7 @@ void MpsModule::summarize(Json& s) const {
               {"solves", solves_},
               {"retried_steps", retries_},
               {"floating_cluster_solves", floating_},
+              {"amg_fallbacks", amg_fallbacks_},
               {"tolerance", opt_.ppe_tolerance}};
   s["volume_drift"] = volume_drift();
   Json sensors = Json::object();
@@ -693,6 +697,7 @@ void MpsModule::save_state(State& s) const {
   s.set("collisions", collisions_);
   s.set("last_collisions", last_collisions_);
   s.set("floating", floating_);
+  s.set("amg_fallbacks", amg_fallbacks_);
   s.set("wall_crossings", wall_crossings_);
   s.set("load", load_.pack());
   s.set("load_tank", std::vector<double>{load_tank_[0], load_tank_[1]});
@@ -738,6 +743,7 @@ void MpsModule::restore_state(const State& s) {
   collisions_ = s.integer("collisions");
   last_collisions_ = s.integer("last_collisions");
   floating_ = s.integer("floating");
+  amg_fallbacks_ = s.integer("amg_fallbacks");
   wall_crossings_ = s.integer("wall_crossings");
   load_ = framework::FluidLoad::unpack(s.get<std::vector<double>>("load"));
   const auto& lt = s.get<std::vector<double>>("load_tank");

@@ -13,8 +13,8 @@ using framework::Json;
 
 /// Pressure gradient forms (formulation.md, section 3).
 enum class GradientForm {
-  standard,        ///< (d/n0) sum (p_j - pmin_i) r_ij w / r^2 (Koshizuka & Oka 1996, eq. 13)
-  cmps_published,  ///< (d/n0) sum [(p_i + p_j) - (pmin_i + pmin_j)] r_ij w / r^2 (Khayyer & Gotoh 2008, eq. 17)
+  standard,        ///< (d/n0) sum (p_j - pmin_i) r_ij w / r^2 (Koshizuka & Oka 1996; formulation.md, section 3)
+  cmps_published,  ///< (d/n0) sum [(p_i + p_j) - (pmin_i + pmin_j)] r_ij w / r^2 (Khayyer & Gotoh 2008, Coastal Eng. J. 50; formulation.md, section 3)
   cmps_sum,        ///< (d/n0) sum (p_i + p_j) r_ij w / r^2: antisymmetric and consistent on a lattice
   cmps_min_i       ///< (d/n0) sum (p_i + p_j - 2 pmin_i) r_ij w / r^2: consistent, not antisymmetric
 };
@@ -23,7 +23,7 @@ enum class SourceModel { standard, hs, hs_ecs };
 enum class EcsReference { per_particle, n0 };
 enum class SurfaceAuxiliary { none, asymmetry };
 enum class CloseGuard { none, collision, dynamic_stabilisation };
-enum class Preconditioner { jacobi, incomplete_cholesky };
+enum class Preconditioner { jacobi, incomplete_cholesky, amg };
 enum class OnFailure { stop, retry };
 enum class SensorAverage { mean, max };
 
@@ -73,7 +73,7 @@ struct Options {
 
   double ppe_tolerance = 1e-6;
   int ppe_max_iterations = 2000;
-  Preconditioner preconditioner = Preconditioner::jacobi;
+  Preconditioner preconditioner = Preconditioner::amg;
   OnFailure on_failure = OnFailure::stop;
   int max_retries = 3;
   double singular_regularisation = 1e-6;
