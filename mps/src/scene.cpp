@@ -83,7 +83,19 @@ void add_fluid_block(Scene& sc, const Json& b, double l0, double gravity, const 
   const double k = amp != 0.0 ? 2.0 * M_PI / wl : 0.0;
   const double ytop = y1 + std::abs(amp);
   const long ny = static_cast<long>(std::ceil((ytop - y0) / l0)) + 1;
-  cells(y0, y1, l0, path + ".y", sc.warnings);
+  {
+    // Rows are the cells whose centres lie below the top: the filled depth is the nearest whole
+    // number of spacings, not the floor that cells() reports for a width.
+    const double c = (y1 - y0) / l0;
+    if (std::abs(c - static_cast<double>(std::lround(c))) > 1e-6 * std::max(1.0, c)) {
+      const long rows = static_cast<long>(std::ceil(c - 0.5 - 1e-9));
+      std::ostringstream os;
+      os << path << ".y: " << (y1 - y0) << " m is " << c
+         << " particle spacings, not a whole number; " << rows << " rows (centres below y1) fill "
+         << static_cast<double>(rows) * l0 << " m";
+      sc.warnings.push_back(os.str());
+    }
+  }
   // Linear standing wave eta = a cos(kw (x - x0)) sin(omega t) at t = 0: flat surface, velocity
   // potential phi = (a omega / (kw sinh(kw h))) cosh(kw (y - y0)) cos(kw (x - x0)) cos(omega t).
   const double sa = b.at("standing_wave").at("amplitude").get<double>();
