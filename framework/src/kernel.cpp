@@ -188,11 +188,22 @@ double Simulation::next_event() const {
   return e;
 }
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
 void Simulation::step_modules(double t, double dt, double t_new, int iteration) {
+  module_seconds_.resize(modules_.size(), 0.0);
   for (std::size_t i = 0; i < modules_.size(); ++i) {
     Module& m = *modules_[i];
+    const auto tc = Clock::now();
     for (auto& c : couplers_)
       if (&c->to() == &m) c->transfer(t_new, iteration);
+    coupler_seconds_ += seconds_since(tc);
+    const auto tm = Clock::now();
     if (subcycle_[i]) {
       // Checked like any other limit: a NaN here used to give one step of the whole interval.
       const auto lim = checked_limit(m, t, steps_);
@@ -206,26 +217,35 @@ void Simulation::step_modules(double t, double dt, double t_new, int iteration) 
     } else {
       m.step(t, dt);
     }
+    module_seconds_[i] += seconds_since(tm);
   }
 }
 
 void Simulation::advance_one(double dt, double t_new) {
   std::vector<State> saved;
   if (implicit_) {
+    const auto ts = Clock::now();
     saved.resize(modules_.size());
     for (std::size_t i = 0; i < modules_.size(); ++i) modules_[i]->save_state(saved[i]);
+    state_seconds_ += seconds_since(ts);
   }
   for (int iteration = 0;; ++iteration) {
     step_modules(time_, dt, t_new, iteration);
     ++coupling_iterations_;
     if (!implicit_) break;
     bool all = true;
+    const auto tc = Clock::now();
     for (auto& c : couplers_)
       if (c->implicit()) all = c->converged(iteration) && all;
+    coupler_seconds_ += seconds_since(tc);
     if (all) break;
+    const auto ts = Clock::now();
     for (std::size_t i = 0; i < modules_.size(); ++i) modules_[i]->restore_state(saved[i]);
+    state_seconds_ += seconds_since(ts);
   }
+  const auto tc = Clock::now();
   for (auto& c : couplers_) c->accept(t_new);
+  coupler_seconds_ += seconds_since(tc);
 }
 
 void Simulation::start() {
@@ -450,6 +470,18 @@ void Simulation::write_summary(const std::string& end_reason, ExitCode code) {
   s["coupling"] = nullptr;
   for (const auto& m : modules_) m->summarize(s);
   for (const auto& c : couplers_) c->summarize(s);
+  {
+    // Where the wall time of the time loop went, this segment (each module's steps include
+    // every coupling iteration). Shares are of `loop`, the whole loop.
+    Json mods = Json::object();
+    for (std::size_t i = 0; i < modules_.size(); ++i)
+      mods[modules_[i]->name()] = i < module_seconds_.size() ? module_seconds_[i] : 0.0;
+    s["timing_s"] = {{"loop", loop_seconds_},
+                     {"modules", mods},
+                     {"couplers", coupler_seconds_},
+                     {"save_restore", state_seconds_},
+                     {"outputs", output_seconds_}};
+  }
   if (!couplers_.empty() && steps_ > 0)
     s["coupling_iterations_per_step"] = static_cast<double>(coupling_iterations_) / static_cast<double>(steps_);
   s["end_reason"] = end_reason;
@@ -508,13 +540,17 @@ ExitCode Simulation::run() {
       const double t_new = n == 1 ? event : time_ + dt;
       // Every one of the equal steps before an event is shortened by it, not only the last.
       last_limit_ = dt < limit.dt * (1 - 1e-9) ? limit.criterion + "+event" : limit.criterion;
+      const auto tl = Clock::now();
       advance_one(t_new - time_, t_new);
       last_dt_ = t_new - time_;
       min_dt_ = steps_ == 0 ? last_dt_ : std::min(min_dt_, last_dt_);
       max_dt_ = std::max(max_dt_, last_dt_);
       time_ = t_new;
       ++steps_;
+      const auto to = Clock::now();
       after_step();
+      output_seconds_ += seconds_since(to);
+      loop_seconds_ += seconds_since(tl);
       progress(false);
       const double frac = (time_ - start_time_) / (end_time_ - start_time_);
       if (frac >= next_log) {

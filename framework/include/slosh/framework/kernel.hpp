@@ -90,6 +90,11 @@ class Simulation {
   std::string last_limit_;
   double last_snapshot_time_ = -1.0;
   std::int64_t coupling_iterations_ = 0;
+  /// Wall time of this segment's parts of the time loop [s], for summary.json `timing_s`: each
+  /// module's steps (every coupling iteration), the couplers' transfers and convergence checks,
+  /// the save/restore of an implicit step, and the per-step outputs (series, snapshots).
+  std::vector<double> module_seconds_;
+  double coupler_seconds_ = 0.0, state_seconds_ = 0.0, output_seconds_ = 0.0, loop_seconds_ = 0.0;
   std::chrono::steady_clock::time_point wall_start_, last_progress_;
   double wall_before_ = 0.0;  ///< wall time of earlier segments of a restarted run
   bool show_progress_ = false;
