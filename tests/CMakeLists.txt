@@ -100,3 +100,9 @@ slosh_add_test(test_mps_outputs SOURCES test_mps_outputs.cpp WITH_TEST_MODULES)
 slosh_add_test(test_mps_ppe_failure SOURCES test_mps_ppe_failure.cpp WITH_TEST_MODULES)
 slosh_add_test(test_mps_determinism SOURCES test_mps_determinism.cpp WITH_TEST_MODULES)
 slosh_add_test(test_mps_time_step SOURCES test_mps_time_step.cpp WITH_TEST_MODULES)
+
+# The fluid in the moving tank (issue 4: the non-inertial frame, the cases, two-way coupling).
+slosh_add_test(test_frame_terms SOURCES test_frame_terms.cpp)
+slosh_add_test(test_sway_linear SOURCES test_sway_linear.cpp LABELS physics)
+slosh_add_test(test_sway_linear_long SOURCES test_sway_linear.cpp LABELS long TIMEOUT 14400)
+target_compile_definitions(test_sway_linear_long PRIVATE SLOSH_LONG_RUN)
