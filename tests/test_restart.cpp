@@ -453,3 +453,26 @@ TEST(Restart, IntoAnotherFolderTheXdmfNamesOnlySnapshotsThatAreThere) {
                 .find("restart: 3 snapshot(s) of the checkpoint are not in "),
             std::string::npos);
 }
+
+TEST(Restart, ResumedWithFinerOutputIntervalsWritesOnTheNewGrid) {
+  // A restart may refine the snapshot and checkpoint intervals (finer snapshots around an
+  // event): the next outputs are the multiples of the new intervals after the restart time.
+  // (The saved counters of the old intervals once gave a next output time before the restart
+  // time, hence a negative step.)
+  TempDir b("restart-finer");
+  ASSERT_EQ(slosh::test::run_case(modules_case(0.1), b.path().string()).code,
+            fw::ExitCode::completed);
+  Json finer = modules_case(0.16);
+  finer["simulation"]["snapshot_interval"] = 0.02;
+  finer["simulation"]["checkpoint_interval"] = 0.03;
+  const auto resumed = slosh::test::run_case(finer, b.path().string(), b / "checkpoint.h5");
+  ASSERT_EQ(resumed.code, fw::ExitCode::completed) << resumed.summary.dump();
+  EXPECT_NEAR(resumed.summary.at("end_time").get<double>(), 0.16, 1e-12);
+  std::vector<double> after;
+  for (const auto& g : slosh::test::check_xdmf(b / "pts.xdmf"))
+    if (g.time > 0.1 + 1e-9) after.push_back(g.time);
+  ASSERT_EQ(after.size(), 3u);  // 0.12, 0.14, 0.16
+  for (std::size_t k = 0; k < after.size(); ++k)
+    EXPECT_NEAR(after[k], 0.12 + 0.02 * static_cast<double>(k), 1e-12);
+  expect_no_duplicate_rows(b / "diagnostics.csv");
+}

@@ -308,6 +308,18 @@ void Simulation::start() {
     steps_ = k.integer("steps");
     next_snapshot_ = k.integer("next_snapshot");
     next_checkpoint_ = k.integer("next_checkpoint");
+    // The resumed case may change the output intervals (finer snapshots around an event): the
+    // next output is the first multiple of the new interval after the restart time.
+    const auto next_after = [&](double interval, std::int64_t saved) {
+      if (interval <= 0.0) return saved;
+      const double eps = 1e-12 * std::max(1.0, std::abs(end_time_));
+      auto n = static_cast<std::int64_t>(std::floor((time_ - start_time_) / interval));
+      while (start_time_ + static_cast<double>(n) * interval <= time_ + eps) ++n;
+      while (n > 1 && start_time_ + static_cast<double>(n - 1) * interval > time_ + eps) --n;
+      return n;
+    };
+    next_snapshot_ = next_after(snapshot_interval_, next_snapshot_);
+    next_checkpoint_ = next_after(checkpoint_interval_, next_checkpoint_);
     wall_before_ = k.number("wall_time");
     min_dt_ = k.number("min_dt");
     max_dt_ = k.number("max_dt");
@@ -553,6 +565,9 @@ ExitCode Simulation::run() {
       }
       const auto limit = step_limit();
       const double event = next_event();
+      if (!(event > time_))
+        throw std::logic_error("the next event time " + format_number(event) + " s is not after the time " +
+                               format_number(time_) + " s (step " + std::to_string(steps_) + ")");
       std::int64_t n = 1;
       try {
         n = steps_to_event(time_, event, limit.dt);
