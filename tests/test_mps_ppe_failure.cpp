@@ -146,3 +146,25 @@ TEST(MpsPpeFailure, AFailureWhileSettlingTheInitialArrangementIsReported) {
   EXPECT_NE(r.process.err.find("after 1 iterations (tolerance 1e-12"), std::string::npos)
       << r.process.err;
 }
+
+// A particle faster than checks.max_speed is numerical trouble (a kick from a pressure spike):
+// the run stops with exit code 4, naming the particle, its speed, the step and the time. Here
+// the limit is set far below the speeds the settling tank has after its first steps.
+TEST(MpsChecks, AParticleFasterThanMaxSpeedStopsTheRunAndIsNamed) {
+  TempDir dir("mps-max-speed");
+  const std::vector<std::string> argv{SLOSH_BINARY, "run",
+                                      slosh::test::source_path("cases/hydrostatic.json"), "--set",
+                                      "modules[fluid].particle_spacing=0.02", "--set",
+                                      "modules[fluid].checks.max_speed=1e-9", "--set",
+                                      "simulation.threads=1", "--out", dir / "run", "--quiet"};
+  const auto p = slosh::test::run_process(argv, dir / "run");
+  ASSERT_EQ(p.exit_code, 4) << p.err;
+  const auto end = slosh::test::read_json(dir / "run/summary.json").at("end_reason").get<std::string>();
+  static const std::regex re(
+      R"(fluid particle (\d+) at \(([0-9.e+-]+), ([0-9.e+-]+)\) m moves at ([0-9.e+-]+) m/s, faster than checks.max_speed = 1e-09 m/s, at step (\d+), t = ([0-9.e+-]+) s)");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(end, m, re)) << end;
+  EXPECT_GT(std::stod(m[4]), 1e-9);
+  EXPECT_GE(std::stol(m[5]), 1);
+  EXPECT_GT(std::stod(m[6]), 0.0);
+}

@@ -86,6 +86,13 @@ void MpsModule::initialize(double t0) {
   double v2 = 0.0;
   for (std::size_t i = 0; i < ps_.fluid; ++i) v2 = std::max(v2, ps_.u[i] * ps_.u[i] + ps_.v[i] * ps_.v[i]);
   max_speed_ = std::max(max_speed_, std::sqrt(v2));
+  {
+    const auto& r = scene_.has_tank ? scene_.interior : scene_.bounds;
+    const double h = std::max(r.y1 - r.y0, opt_.l0);
+    speed_limit_ = opt_.max_speed > 0.0 ? opt_.max_speed : 10.0 * std::sqrt(2.0 * std::max(opt_.gravity, 1.0) * h);
+    // the initial velocities are the user's: the limit is never below them
+    speed_limit_ = std::max(speed_limit_, 2.0 * std::sqrt(v2));
+  }
   auto& log = *context().log;
   for (const auto& w : scene_.warnings) log.warning(name() + ": " + w);
   log.info(name() + ": " + std::to_string(ps_.fluid) + " fluid, " + std::to_string(ps_.wall) + " wall, " +
@@ -459,6 +466,21 @@ void MpsModule::check_particles(double t) const {
       throw NumericalError(name() + ": fluid particle " + std::to_string(ps_.id[i]) +
                            " has a non-finite position, velocity or pressure at step " + std::to_string(steps_) +
                            ", t = " + fmt(t) + " s");
+  }
+  // A particle much faster than the fastest free fall the tank allows has been kicked by the
+  // solver (a pressure spike near a wall or the surface); continuing would hide it.
+  {
+    const double limit2 = speed_limit_ * speed_limit_;
+    for (std::size_t i = 0; i < ps_.fluid; ++i) {
+      const double s2 = ps_.u[i] * ps_.u[i] + ps_.v[i] * ps_.v[i];
+      if (s2 > limit2)
+        throw NumericalError(name() + ": fluid particle " + std::to_string(ps_.id[i]) + " at (" + fmt(ps_.x[i]) +
+                             ", " + fmt(ps_.y[i]) + ") m moves at " + fmt(std::sqrt(s2)) +
+                             " m/s, faster than checks.max_speed = " + fmt(speed_limit_) + " m/s, at step " +
+                             std::to_string(steps_) + ", t = " + fmt(t) +
+                             " s (a pressure spike kicked it; a smaller time_step.courant or a finer "
+                             "ppe.tolerance may avoid it)");
+    }
   }
   std::int64_t crossed = 0;
   std::string first;

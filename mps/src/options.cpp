@@ -135,6 +135,7 @@ Schema mps_schema() {
 
   Schema checks;
   checks.choice("wall_crossing", "stop", {"stop", "warn"}, "a fluid particle behind a wall stops the run, or is counted and logged");
+  checks.number("max_speed", 0.0, "m/s", "a fluid particle faster than this (tank frame) is numerical trouble and stops the run (0: 10 sqrt(2 g h), h the height of the tank or of the scene)").at_least(0.0);
 
   Schema s;
   s.required_number("particle_spacing", "m", "initial particle spacing l0").positive();
@@ -281,6 +282,7 @@ Options read_options(const Json& b) {
   }
   o.front = b.at("front").get<bool>();
   o.stop_on_wall_crossing = b.at("checks").at("wall_crossing") == "stop";
+  o.max_speed = b.at("checks").at("max_speed").get<double>();
   return o;
 }
 

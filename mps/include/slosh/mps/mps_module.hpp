@@ -86,6 +86,7 @@ class MpsModule : public framework::Module {
   LaplacianCoefficient lap_;
   double source_scale_ = 1.0;
   double cutoff_ = 0.0;
+  double speed_limit_ = 0.0;  ///< m/s, checks.max_speed resolved
   NeighbourSearch search_;
   NeighbourList nl_;
   PressureSolver solver_;

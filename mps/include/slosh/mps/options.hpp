@@ -84,6 +84,7 @@ struct Options {
   std::vector<GaugeSpec> gauges;
   bool front = false;
   bool stop_on_wall_crossing = true;
+  double max_speed = 0.0;  ///< m/s; 0: 10 sqrt(2 g h) (set at initialisation)
 };
 
 /// The JSON schema of the `mps` module type.
