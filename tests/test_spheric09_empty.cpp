@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "rigid_test_support.hpp"
+#include "spheric09_data.hpp"
 
 using slosh::framework::ExitCode;
 
@@ -21,26 +22,10 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 constexpr double kForcingPeriod = 1.94;  // s, the moving mass's period (validation-cases.md C)
 constexpr double kCompareUntil = 30.0;   // s
 
-struct Measured {
-  std::vector<double> time, roll_deg;
-};
+using Measured = slosh::test::Spheric09Record;
 
-/// Columns 1 (time) and 6 (empty-tank roll, deg) of the data file; one header line.
-Measured read_measured(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot open " + file);
-  Measured m;
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    double c[6];
-    for (double& v : c) ss >> v;
-    m.time.push_back(c[0]);
-    m.roll_deg.push_back(c[5]);
-  }
-  return m;
-}
+/// Columns 1 (time) and 6 (empty-tank roll, deg) of the data file.
+Measured read_measured(const std::string& file) { return slosh::test::read_spheric09(file, 6); }
 
 /// Amplitude and phase (rad) of a sin(w t) + b cos(w t) + c fitted to y over [t0, t1] by least
 /// squares: y ~ A sin(w t + phase).

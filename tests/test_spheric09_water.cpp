@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "rigid_test_support.hpp"
+#include "spheric09_data.hpp"
 
 using slosh::framework::ExitCode;
 using slosh::framework::Json;
@@ -28,26 +29,9 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-/// The measured roll with water: columns 1 (time, s) and 7 (deg), one header line, 1 kHz.
-struct Measured {
-  std::vector<double> time, roll_deg;
-};
-
-Measured read_measured(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot open " + file);
-  Measured m;
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    double c[7];
-    for (double& v : c) ss >> v;
-    m.time.push_back(c[0]);
-    m.roll_deg.push_back(c[6]);
-  }
-  return m;
-}
+/// The measured roll with water: columns 1 (time, s) and 7 (deg), 1 kHz.
+using Measured = slosh::test::Spheric09Record;
+Measured read_measured(const std::string& file) { return slosh::test::read_spheric09(file, 7); }
 
 double largest_abs(const std::vector<double>& t, const std::vector<double>& y, double until) {
   double m = 0.0;
