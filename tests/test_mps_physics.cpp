@@ -90,7 +90,9 @@ TEST(DamBreak, FrontAgainstKoshizukaOka) {
 // The published CMPS gradient returns zero for a linear pressure on a lattice (formulation.md,
 // section 3), so it cannot hold a hydrostatic column by the pressure gradient: it holds it, if at
 // all, by compressing the arrangement. Measured: at l0 = 4 mm particles cross the floor within
-// 1 s; at l0 = 10 mm the floor reads 2.6 rho g H. Either outcome fails a 50% band.
+// 1 s; at l0 = 10 mm the floor reads 2.6 rho g H. Either outcome fails a 50% band. Since
+// checks.max_speed exists, the collapse is usually caught earlier, as a particle kicked to a
+// speed no fall in the tank allows (24 m/s at step 71 at l0 = 4 mm); both are the same failure.
 TEST(GradientForms, PublishedCmpsDoesNotHoldAHydrostaticColumn) {
   TempDir dir("published");
   const auto file = slosh::test::source_path("cases/hydrostatic.json");
@@ -104,7 +106,9 @@ TEST(GradientForms, PublishedCmpsDoesNotHoldAHydrostaticColumn) {
   const auto code = sim.run();
   const auto reason = sim.summary().at("end_reason").get<std::string>();
   if (code == fw::ExitCode::numerical) {
-    EXPECT_NE(reason.find("crossed a wall"), std::string::npos) << reason;
+    const bool crossed = reason.find("crossed a wall") != std::string::npos;
+    const bool kicked = reason.find("faster than checks.max_speed") != std::string::npos;
+    EXPECT_TRUE(crossed || kicked) << reason;
   } else {
     ASSERT_EQ(code, fw::ExitCode::completed) << reason;
     const auto sensors = read_csv(dir / "sensors.csv");
