@@ -9,6 +9,7 @@ half of the run. Drift: the volume drift (n0 / mean n of interior fluid - 1) at 
 least-squares rate over the second half. Every run uses the case file as shipped plus the
 overrides in the table."""
 import argparse
+import json
 import os
 import sys
 
@@ -22,6 +23,9 @@ PRESETS = [
     ("cmps_hs_hl", []),
     ("cmps_hs_hl_ecs", ["modules[0].operators.accumulated_error_gain=0"]),
     ("cmps_hs_hl_ecs", []),
+    # classic MPS is stopped by checks.max_speed (a particle kicked to 30 m/s within steps); with
+    # the check relaxed it runs on, which shows what its pressure looks like
+    ("mps", ["modules[0].time_step.courant=0.05", "modules[0].checks.max_speed=1000"]),
 ]
 CASES = [
     ("hydrostatic", "floor_middle", []),
@@ -34,19 +38,25 @@ def main():
     ap.add_argument("--runs", default=os.path.join(sr.ROOT, "runs", "pressure-noise"))
     ap.add_argument("--quick", action="store_true", help="half-length runs (a smoke test of the script)")
     ap.add_argument("--out", default=os.path.join(sr.ROOT, "docs", "pressure-noise.md"))
+    ap.add_argument("--threads", type=int, default=1, help="threads per run (default 1)")
+    ap.add_argument("--reuse", action="store_true", help="reuse the runs in --runs that have a summary.json")
     a = ap.parse_args()
     rows = []
     for case, sensor, case_sets in CASES:
-        for preset, extra in PRESETS:
+        for k, (preset, extra) in enumerate(PRESETS):
             sets = ["modules[0].preset=" + preset] + case_sets + extra
             if a.quick:
                 sets.append("simulation.end_time=0.5")
-            tag = "%s_%s%s" % (case, preset, "_" + str(abs(hash(tuple(extra))) % 10000) if extra else "")
+            tag = "%s_%d_%s" % (case, k, preset)
             out = os.path.join(a.runs, tag)
             print("running", case, preset, " ".join(extra), flush=True)
-            code, s = sr.run(os.path.join(sr.ROOT, "cases", case + ".json"), out, sets)
+            if a.reuse and os.path.exists(os.path.join(out, "summary.json")):
+                with open(os.path.join(out, "summary.json")) as f:
+                    s = json.load(f)
+            else:
+                code, s = sr.run(os.path.join(sr.ROOT, "cases", case + ".json"), out, sets, threads=a.threads)
             row = {"case": case, "preset": preset, "extra": " ".join(extra) or "-", "end": sr.end_text(s)}
-            if s is not None and os.path.exists(os.path.join(out, "sensors.csv")):
+            if s is not None and s.get("end_reason") == "completed" and os.path.exists(os.path.join(out, "sensors.csv")):
                 se = sr.read_series(os.path.join(out, "sensors.csv"))
                 dg = sr.read_series(os.path.join(out, "diagnostics.csv"))
                 t = se["time"]
@@ -73,10 +83,10 @@ def main():
         for r in rows:
             if "noise" in r:
                 f.write("| %s | `%s` | %s | %s | %.1f | %.1f | %+.4f | %+.5f | %.0f | %.0f |\n"
-                        % (r["case"], r["preset"], r["extra"], r["end"][:60], r["mean"], r["noise"], r["drift"],
+                        % (r["case"], r["preset"], r["extra"], r["end"], r["mean"], r["noise"], r["drift"],
                            r["rate"], r["iters"], r["wall"]))
             else:
-                f.write("| %s | `%s` | %s | %s | | | | | | |\n" % (r["case"], r["preset"], r["extra"], r["end"][:80]))
+                f.write("| %s | `%s` | %s | %s | | | | | | |\n" % (r["case"], r["preset"], r["extra"], r["end"]))
     print("wrote", a.out)
 
 

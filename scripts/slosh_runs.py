@@ -3,6 +3,7 @@ measures the docs report (running-mean noise, drift rate). Debian's /usr/bin/pyt
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 
@@ -68,10 +69,20 @@ def slope(t, y, t_from):
 
 
 def end_text(summary):
+    """"completed", or a short form of what stopped the run (its step, time and cause)."""
     if summary is None:
-        return "no summary"
+        return "no summary (stopped before the first step)"
     r = summary.get("end_reason", "?")
-    return "completed" if r == "completed" else r
+    if r == "completed":
+        return r
+    m = re.search(r"at step (\d+), t = ([-+0-9.eE]+) s", r)
+    where = "stopped at step %s, t = %.4g s" % (m.group(1), float(m.group(2))) if m else "stopped"
+    v = re.search(r"moves at ([0-9.eE+-]+) m/s, faster than checks.max_speed", r)
+    if v:
+        return "%s: a particle kicked to %.0f m/s" % (where, float(v.group(1)))
+    if "crossed a wall" in r:
+        return "%s: a particle crossed a wall" % where
+    return r
 
 
 def fitted_frequency(t, e, w_lo, w_hi):

@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """The standing-wave period over three resolutions (issue 3): runs cases/standing_wave.json at
-l0 = 10, 5 and 2.5 mm with its own gradient (`standard`, settled start) and with the default
+l0 = 10, 7.14 and 5 mm (add 2.5 mm with --fine: about 20 min per run on one core) with its own gradient (`standard`, settled start) and with the default
 gradient `cmps_sum` from the lattice, fits the first-mode period to (left - right)/2 and writes
 docs/standing-wave-convergence.md.
 
-    /usr/bin/python3 scripts/standing_wave_convergence.py [--runs DIR]"""
+    /usr/bin/python3 scripts/standing_wave_convergence.py [--runs DIR] [--fine] [--threads N]"""
 import argparse
 import json
 import os
@@ -16,7 +16,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import slosh_runs as sr  # noqa: E402
 
 L, H, G = 0.5, 0.25, 9.81
-SPACINGS = [0.01, 0.005, 0.0025]
+SPACINGS = [0.01, 0.00714285714285714, 0.005]
 VARIANTS = [
     ("standard, settled (the case)", []),
     ("cmps_sum (default), lattice start", ["modules[0].operators.gradient=cmps_sum",
@@ -28,18 +28,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--runs", default=os.path.join(sr.ROOT, "runs", "standing-wave-convergence"))
     ap.add_argument("--out", default=os.path.join(sr.ROOT, "docs", "standing-wave-convergence.md"))
+    ap.add_argument("--fine", action="store_true", help="add l0 = 2.5 mm")
+    ap.add_argument("--threads", type=int, default=1, help="threads per run (default 1)")
     a = ap.parse_args()
     k = np.pi / L
     w = np.sqrt(G * k * np.tanh(k * H))
     theory = 2 * np.pi / w
     rows = []
     for name, extra in VARIANTS:
-        for l0 in SPACINGS:
+        for l0 in SPACINGS + ([0.0025] if a.fine else []):
             # gauges 5.5 l0 from the walls at 5 mm; keep them at the same place at every spacing
             sets = ["modules[0].particle_spacing=%g" % l0, "simulation.snapshot_interval=0"] + extra
             out = os.path.join(a.runs, "%s_%g" % (name.split(",")[0].split(" ")[0], l0))
             print("running", name, l0, flush=True)
-            code, s = sr.run(os.path.join(sr.ROOT, "cases", "standing_wave.json"), out, sets)
+            code, s = sr.run(os.path.join(sr.ROOT, "cases", "standing_wave.json"), out, sets, threads=a.threads)
             row = {"variant": name, "l0": l0, "end": sr.end_text(s)}
             if s is not None and os.path.exists(os.path.join(out, "gauges.csv")):
                 gg = sr.read_series(os.path.join(out, "gauges.csv"))

@@ -232,6 +232,25 @@ TEST(ExitCodes, AFailingMpsRunIs4) {
   EXPECT_NO_THROW((void)slosh::test::check_xdmf(dir / "out/fluid.xdmf"));  // the initial snapshot
 }
 
+TEST(ExitCodes, AFailureBeforeTheFirstStepIs4AndStillWritesTheSummary) {
+  // Classic MPS in the standing wave: a particle is kicked past checks.max_speed while the
+  // scene's relaxation settles the fluid, before t0. No step of the run exists, but the
+  // summary says why, with the module's figures left null.
+  TempDir dir("exit4-start");
+  const auto r = slosh_run({"run", slosh::test::source_path("cases/standing_wave.json"), "--set",
+                            "modules[0].preset=mps", "--set", "simulation.threads=1", "--out",
+                            dir / "out"},
+                           dir / "run", SLOSH_BINARY);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const Json s = slosh::test::read_json(dir / "out/summary.json");
+  EXPECT_EQ(s.at("exit_code"), 4);
+  EXPECT_EQ(s.at("steps"), 0);
+  EXPECT_TRUE(s.at("ppe").is_null());
+  EXPECT_NE(s.at("end_reason").get<std::string>().find("faster than checks.max_speed"),
+            std::string::npos)
+      << s.at("end_reason");
+}
+
 TEST(ExitCodes, AnUnexpectedExceptionIs1AndStillWritesTheSummary) {
   TempDir dir("exit1");
   const auto r = run_failing(dir, "exception");

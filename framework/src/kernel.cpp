@@ -343,6 +343,7 @@ void Simulation::start() {
     write_snapshots();
   }
   steps_at_start_ = steps_;
+  started_ = true;
 }
 
 void Simulation::restore_from(const std::string& file) {
@@ -503,8 +504,10 @@ void Simulation::write_summary(const std::string& end_reason, ExitCode code) {
   s["sensors"] = nullptr;
   s["rigid"] = nullptr;
   s["coupling"] = nullptr;
-  for (const auto& m : modules_) m->summarize(s);
-  for (const auto& c : couplers_) c->summarize(s);
+  if (started_) {  // a module that failed to start has nothing reliable to report
+    for (const auto& m : modules_) m->summarize(s);
+    for (const auto& c : couplers_) c->summarize(s);
+  }
   {
     // Where the wall time of the time loop went, this segment (each module's steps include
     // every coupling iteration). Shares are of `loop`, the whole loop.
@@ -532,7 +535,21 @@ void Simulation::write_summary(const std::string& end_reason, ExitCode code) {
 ExitCode Simulation::run() {
   if (options_.dry) return ExitCode::completed;
   wall_start_ = std::chrono::steady_clock::now();
-  start();
+  try {
+    start();
+  } catch (const std::exception& e) {
+    // A module can fail while it prepares its state (the MPS relaxation takes steps before t0,
+    // and a kicked particle stops it there): no step of the run was taken, but the output folder
+    // exists, so the summary still says why. The error then goes on to the caller.
+    const auto* known = dynamic_cast<const Error*>(&e);
+    const std::string reason = std::string(known ? "" : "internal error: ") + e.what();
+    log_.detail("run stopped before its first step: " + reason);
+    try {
+      write_summary(reason, known ? known->exit_code() : ExitCode::internal_error);
+    } catch (...) {
+    }
+    throw;
+  }
   const auto mode = config_.at("simulation").at("progress").get<std::string>();
   show_progress_ = !options_.quiet && (mode == "always" || (mode == "auto" && isatty(STDERR_FILENO)));
   g_stop_signal.store(0);

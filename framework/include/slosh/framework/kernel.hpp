@@ -101,6 +101,7 @@ class Simulation {
   double wall_before_ = 0.0;  ///< wall time of earlier segments of a restarted run
   bool show_progress_ = false;
   bool progress_line_live_ = false;
+  bool started_ = false;  ///< start() completed: every module initialised
   Json summary_;
 };
 
