@@ -14,22 +14,22 @@ records. The windows: 1.9-3.2, 3.5-4.9, 5.1-6.5 and 6.7-8.1 s.
 
 Uses Debian's python3 (numpy)."""
 import argparse
-import csv
 import json
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import slosh_runs as sr  # noqa: E402
 
 MEASURED = [(3710, 730, 2.375), (4820, 1500, 4.067), (4690, 1710, 5.672), (4640, 1320, 7.303)]
 WINDOWS = [(1.9, 3.2), (3.5, 4.9), (5.1, 6.5), (6.7, 8.1)]
 
 
 def read(run):
-    with open(os.path.join(run, "sensors.csv")) as f:
-        rows = list(csv.reader(f))
-    head = rows[0]
-    data = np.array(rows[1:], dtype=float)
-    return data[:, 0], data[:, head.index("S1 [Pa]")]
+    se = sr.read_series(os.path.join(run, "sensors.csv"))
+    return se["time"], se["S1"]
 
 
 def running_mean(t, p, width):
