@@ -18,7 +18,8 @@ namespace {
 /// rows (both triangles), its unknowns at the grid points.
 struct Grid {
   std::vector<int> ptr{0}, idx;
-  std::vector<double> val, x, y;
+  std::vector<slosh::mps::MatrixValue> val;
+  std::vector<double> x, y;
   int n = 0;
   Grid(int nx, int ny, double h) {
     n = nx * ny;
@@ -27,7 +28,7 @@ struct Grid {
         const int r = j * nx + i;
         auto add = [&](int c, double v) {
           idx.push_back(c);
-          val.push_back(v);
+          val.push_back(static_cast<slosh::mps::MatrixValue>(v));
         };
         if (j > 0) add(r - nx, -1.0);
         if (i > 0) add(r - 1, -1.0);
@@ -75,7 +76,7 @@ TEST(Amg, OneVCycleReducesTheErrorOfAGridLaplacian) {
     for (int k = g.ptr[static_cast<std::size_t>(i)]; k < g.ptr[static_cast<std::size_t>(i) + 1];
          ++k)
       r[static_cast<std::size_t>(i)] +=
-          g.val[static_cast<std::size_t>(k)] *
+          static_cast<double>(g.val[static_cast<std::size_t>(k)]) *
           e[static_cast<std::size_t>(g.idx[static_cast<std::size_t>(k)])];
   slosh::mps::AmgPreconditioner amg;
   amg.setup(g.ptr.data(), g.idx.data(), g.val.data(), g.n, g.x.data(), g.y.data(), 2.0);

@@ -39,6 +39,14 @@ struct System {
   std::size_t grounded = 0;  ///< particles [0, grounded) are the block with a free surface
 };
 
+/// The Laplacian coefficient as the PPE matrix stores it (mps/amg.hpp: single precision, the
+/// diagonal their sum in double): the operator the solver inverts. With the unrounded
+/// coefficient the manufactured pressure solves a system 6e-8 away in each coefficient, and the
+/// checks below at tolerances down to 1e-12 would measure that rounding, not the solve.
+double stored(const LaplacianCoefficient& lap, double r2) {
+  return static_cast<double>(static_cast<slosh::mps::MatrixValue>(lap(r2)));
+}
+
 System make_system(int nx, int ny, int floating, const LaplacianCoefficient& lap) {
   System s;
   for (int j = 0; j < ny; ++j)
@@ -68,7 +76,7 @@ System make_system(int nx, int ny, int floating, const LaplacianCoefficient& lap
     for (auto k = s.nl.offset[i]; k < s.nl.offset[i + 1]; ++k) {
       const auto j = s.nl.index[k];
       const double dx = s.ps.x[j] - s.ps.x[i], dy = s.ps.y[j] - s.ps.y[i];
-      s.source[i] += lap(dx * dx + dy * dy) * (s.exact[j] - s.exact[i]);
+      s.source[i] += stored(lap, dx * dx + dy * dy) * (s.exact[j] - s.exact[i]);
     }
   return s;
 }
@@ -83,7 +91,7 @@ double true_residual(const System& s, const std::vector<double>& p,
     for (auto k = s.nl.offset[i]; k < s.nl.offset[i + 1]; ++k) {
       const auto j = s.nl.index[k];
       const double dx = s.ps.x[j] - s.ps.x[i], dy = s.ps.y[j] - s.ps.y[i];
-      l += lap(dx * dx + dy * dy) * ((s.surface[j] ? 0.0 : p[j]) - p[i]);
+      l += stored(lap, dx * dx + dy * dy) * ((s.surface[j] ? 0.0 : p[j]) - p[i]);
     }
     r2 += (l - s.source[i]) * (l - s.source[i]);
     b2 += s.source[i] * s.source[i];

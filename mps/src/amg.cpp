@@ -27,12 +27,10 @@ void assign_reusing(std::vector<T>& v, std::size_t n, T value) {
   v.assign(n, value);
 }
 
-void spmv(const int* ptr, const int* idx, const double* val, int n, const double* x, double* y) {
+void spmv(const int* ptr, const int* idx, const MatrixValue* val, int n, const double* x, double* y) {
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    double s = 0.0;
-    for (int k = ptr[i]; k < ptr[i + 1]; ++k) s += val[k] * x[idx[k]];
-    y[i] = s;
+    y[i] = row_times(idx, val, ptr[i], ptr[i + 1], x);
   }
 }
 
@@ -89,9 +87,12 @@ int aggregate(int n, const double* x, const double* y, double cell, std::vector<
 /// fills its block of rows into its own region of c, sized from the last product's count
 /// (`region`, per thread, updated here) with a 5 % margin, and the regions are then moved
 /// together. Without a last count, or if a region overflows, a counting pass and a filling pass
-/// (the counting pass was 28 % of the products' instructions).
-void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, const CsrMatrix& b, CsrMatrix& c,
-              std::vector<std::size_t>& region) {
+/// (the counting pass was 28 % of the products' instructions). Each row is summed in double (in
+/// `acc`, by position in the row) and its entries rounded to MatrixValue once, at the row's end.
+/// Row i of the product is row `arows[i]` of A when `arows` is given (a subset of A's rows), and
+/// A's column j stands for B's row `acols[j]` when `acols` is given (B holds a subset of rows).
+void multiply(const int* aptr, const int* aidx, const MatrixValue* aval, int rows_a, const int* arows,
+              const int* acols, const CsrMatrix& b, CsrMatrix& c, std::vector<std::size_t>& region) {
   c.rows = rows_a;
   c.cols = b.cols;
   assign_reusing(c.ptr, static_cast<std::size_t>(rows_a) + 1, 0);
@@ -107,6 +108,7 @@ void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, 
 #pragma omp parallel reduction(|| : overflow)
     {
       std::vector<std::size_t> pos(static_cast<std::size_t>(b.cols), 0);
+      std::vector<double> acc(static_cast<std::size_t>(b.cols));
       const auto tid = static_cast<std::size_t>(omp_get_thread_num());
       std::size_t k = base[tid];
       const std::size_t end = base[tid + 1];
@@ -115,8 +117,9 @@ void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, 
       for (int i = 0; i < rows_a; ++i) {
         if (full) continue;  // this thread's region is too small: the passes below redo all rows
         const std::size_t start = k;
-        for (int q0 = aptr[i]; q0 < aptr[i + 1] && !full; ++q0) {
-          const int j = aidx[q0];
+        const int ai = arows != nullptr ? arows[i] : i;
+        for (int q0 = aptr[ai]; q0 < aptr[ai + 1] && !full; ++q0) {
+          const int j = acols != nullptr ? acols[aidx[q0]] : aidx[q0];
           const double a = aval[q0];
           for (int q = b.ptr[static_cast<std::size_t>(j)]; q < b.ptr[static_cast<std::size_t>(j) + 1]; ++q) {
             const int col = b.idx[static_cast<std::size_t>(q)];
@@ -128,11 +131,13 @@ void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, 
               }
               p = k++;
               c.idx[p] = col;
-              c.val[p] = 0.0;
+              acc[p - start] = 0.0;
             }
-            c.val[p] += a * b.val[static_cast<std::size_t>(q)];
+            acc[p - start] += a * static_cast<double>(b.val[static_cast<std::size_t>(q)]);
           }
         }
+        if (!full)
+          for (std::size_t p = start; p < k; ++p) c.val[p] = static_cast<MatrixValue>(acc[p - start]);
         c.ptr[static_cast<std::size_t>(i) + 1] = static_cast<int>(k - start);
       }
       used[tid] = k - base[tid];
@@ -147,8 +152,9 @@ void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, 
 #pragma omp for schedule(static)
       for (int i = 0; i < rows_a; ++i) {
         int count = 0;
-        for (int k = aptr[i]; k < aptr[i + 1]; ++k) {
-          const int j = aidx[k];
+        const int ai = arows != nullptr ? arows[i] : i;
+        for (int k = aptr[ai]; k < aptr[ai + 1]; ++k) {
+          const int j = acols != nullptr ? acols[aidx[k]] : aidx[k];
           for (int q = b.ptr[static_cast<std::size_t>(j)]; q < b.ptr[static_cast<std::size_t>(j) + 1]; ++q) {
             const int col = b.idx[static_cast<std::size_t>(q)];
             if (marker[static_cast<std::size_t>(col)] != i) {
@@ -171,12 +177,14 @@ void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, 
 #pragma omp parallel
     {
       std::vector<int> pos(static_cast<std::size_t>(b.cols), -1);
+      std::vector<double> acc(static_cast<std::size_t>(b.cols));
 #pragma omp for schedule(static)
       for (int i = 0; i < rows_a; ++i) {
         const int start = c.ptr[static_cast<std::size_t>(i)];
         int end = start;
-        for (int k = aptr[i]; k < aptr[i + 1]; ++k) {
-          const int j = aidx[k];
+        const int ai = arows != nullptr ? arows[i] : i;
+        for (int k = aptr[ai]; k < aptr[ai + 1]; ++k) {
+          const int j = acols != nullptr ? acols[aidx[k]] : aidx[k];
           const double a = aval[k];
           for (int q = b.ptr[static_cast<std::size_t>(j)]; q < b.ptr[static_cast<std::size_t>(j) + 1]; ++q) {
             const int col = b.idx[static_cast<std::size_t>(q)];
@@ -184,11 +192,13 @@ void multiply(const int* aptr, const int* aidx, const double* aval, int rows_a, 
             if (p < start || p >= end || c.idx[static_cast<std::size_t>(p)] != col) {
               p = end++;
               c.idx[static_cast<std::size_t>(p)] = col;
-              c.val[static_cast<std::size_t>(p)] = 0.0;
+              acc[static_cast<std::size_t>(p - start)] = 0.0;
             }
-            c.val[static_cast<std::size_t>(p)] += a * b.val[static_cast<std::size_t>(q)];
+            acc[static_cast<std::size_t>(p - start)] += a * static_cast<double>(b.val[static_cast<std::size_t>(q)]);
           }
         }
+        for (int p = start; p < end; ++p)
+          c.val[static_cast<std::size_t>(p)] = static_cast<MatrixValue>(acc[static_cast<std::size_t>(p - start)]);
       }
     }
   } else {
@@ -217,20 +227,20 @@ void transpose(const CsrMatrix& a, CsrMatrix& t) {
     }
 }
 
-void inverse_diagonal(const int* ptr, const int* idx, const double* val, int n, std::vector<double>& d) {
+void inverse_diagonal(const int* ptr, const int* idx, const MatrixValue* val, int n, std::vector<double>& d) {
   assign_reusing(d, static_cast<std::size_t>(n), 1.0);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i)
     for (int k = ptr[i]; k < ptr[i + 1]; ++k)
       if (idx[k] == i) {
-        d[static_cast<std::size_t>(i)] = 1.0 / val[k];
+        d[static_cast<std::size_t>(i)] = 1.0 / static_cast<double>(val[k]);
         break;
       }
 }
 
 }  // namespace
 
-void AmgPreconditioner::setup(const int* ptr, const int* idx, const double* val, int n, const double* x,
+void AmgPreconditioner::setup(const int* ptr, const int* idx, const MatrixValue* val, int n, const double* x,
                               const double* y, double cell) {
   if (!(cell > 0.0) || !std::isfinite(cell))
     throw std::invalid_argument("AMG setup: the aggregation cell must be positive and finite, got " +
@@ -251,9 +261,9 @@ void AmgPreconditioner::setup(const int* ptr, const int* idx, const double* val,
   double c = cell;
   std::vector<int> agg;
   std::vector<std::pair<int, double>> entries;
-  // A P of the level being coarsened: local, so that it is freed before the solve (kept between
-  // steps it would add 8 % to the peak memory at 85,000 particles; its fresh pages cost less).
-  CsrMatrix ap;
+  // A P and P^T (A P) of one chunk of the coarse rows (below): local, so that they are freed
+  // before the solve.
+  CsrMatrix ap, rap;
   while (levels_[nlevels_ - 1].n > coarsest_target && nlevels_ < kMaxLevels) {
     Level& L = levels_[nlevels_ - 1];
     const int ln = L.n;
@@ -279,7 +289,7 @@ void AmgPreconditioner::setup(const int* ptr, const int* idx, const double* val,
       double amax = 0.0, diag = 0.0;
       for (int k = L.ptr[i]; k < L.ptr[i + 1]; ++k) {
         if (L.idx[k] == i) diag = L.val[k];
-        else amax = std::max(amax, std::abs(L.val[k]));
+        else amax = std::max(amax, std::abs(static_cast<double>(L.val[k])));
       }
       double dropped = 0.0;
       for (int k = L.ptr[i]; k < L.ptr[i + 1]; ++k)
@@ -327,7 +337,7 @@ void AmgPreconditioner::setup(const int* ptr, const int* idx, const double* val,
         for (const auto& [col, v] : entries) {
           if (!counted && k < end) {
             P.idx[k] = col;
-            P.val[k] = v;
+            P.val[k] = static_cast<MatrixValue>(v);
           }
           ++k;
         }
@@ -348,7 +358,7 @@ void AmgPreconditioner::setup(const int* ptr, const int* idx, const double* val,
           auto q = static_cast<std::size_t>(P.ptr[static_cast<std::size_t>(i)]);
           for (const auto& [col, v] : entries) {
             P.idx[q] = col;
-            P.val[q] = v;
+            P.val[q] = static_cast<MatrixValue>(v);
             ++q;
           }
         }
@@ -360,9 +370,43 @@ void AmgPreconditioner::setup(const int* ptr, const int* idx, const double* val,
     }
     size_regions(L.p_region, used, 0.1, 256);
     transpose(P, L.r);
-    multiply(L.ptr, L.idx, L.val, ln, P, ap, L.ap_region);
+    // A_c = P^T (A P), a chunk of its rows at a time. The product A P, whole, was the largest
+    // transient of the step (7.3 MB at 85,000 particles, the step's peak memory); a chunk needs
+    // only the rows of A P that its rows of P^T reach. Each row of A P and of A_c is computed as
+    // by the whole product, so A_c is the same bit for bit.
     Level& next = levels_[nlevels_];
-    multiply(L.r.ptr.data(), L.r.idx.data(), L.r.val.data(), na, ap, next.own, L.rap_region);  // A_c = P^T A P
+    CsrMatrix& ac = next.own;
+    ac.rows = na;
+    ac.cols = na;
+    assign_reusing(ac.ptr, static_cast<std::size_t>(na) + 1, 0);
+    assign_reusing(local_, static_cast<std::size_t>(ln), -1);
+    std::size_t ac_nnz = 0;
+    const int chunks = std::min(kGalerkinChunks, na);
+    for (int ch = 0; ch < chunks; ++ch) {
+      const auto i0 = static_cast<int>(static_cast<long>(na) * ch / chunks);
+      const auto i1 = static_cast<int>(static_cast<long>(na) * (ch + 1) / chunks);
+      fine_.clear();
+      for (int q = L.r.ptr[static_cast<std::size_t>(i0)]; q < L.r.ptr[static_cast<std::size_t>(i1)]; ++q) {
+        const auto j = static_cast<std::size_t>(L.r.idx[static_cast<std::size_t>(q)]);
+        if (local_[j] < 0) {
+          local_[j] = static_cast<int>(fine_.size());
+          fine_.push_back(static_cast<int>(j));
+        }
+      }
+      auto& reg = L.chunk_region[static_cast<std::size_t>(ch)];
+      multiply(L.ptr, L.idx, L.val, static_cast<int>(fine_.size()), fine_.data(), nullptr, P, ap, reg.first);
+      multiply(L.r.ptr.data() + i0, L.r.idx.data(), L.r.val.data(), i1 - i0, nullptr, local_.data(), ap, rap,
+               reg.second);
+      const auto m = static_cast<std::size_t>(rap.ptr.back());
+      resize_reusing(ac.idx, ac_nnz + m);
+      resize_reusing(ac.val, ac_nnz + m);
+      std::copy(rap.idx.begin(), rap.idx.begin() + static_cast<long>(m), ac.idx.begin() + static_cast<long>(ac_nnz));
+      std::copy(rap.val.begin(), rap.val.begin() + static_cast<long>(m), ac.val.begin() + static_cast<long>(ac_nnz));
+      for (int i = 0; i < i1 - i0; ++i)
+        ac.ptr[static_cast<std::size_t>(i0 + i) + 1] = static_cast<int>(ac_nnz) + rap.ptr[static_cast<std::size_t>(i) + 1];
+      ac_nnz += m;
+      for (const int j : fine_) local_[static_cast<std::size_t>(j)] = -1;
+    }
     next.ptr = next.own.ptr.data();
     next.idx = next.own.idx.data();
     next.val = next.own.val.data();

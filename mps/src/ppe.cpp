@@ -33,8 +33,9 @@ int find_root(std::vector<int>& parent, int a) {
 /// partial sums added in thread order, so the iterates are identical for a given thread count.
 /// Fused passes: q = A p with p.q; x, r and z = D^-1 r with r.z and r.r; p = z + beta p.
 /// Stops when |b - A x| <= tol |b|. Returns the iterations; `relative` gets |r| / |b|.
-int jacobi_pcg(const int* ptr, const int* col, const double* val, int n, const double* b, double* x,
-               double tol, int max_iterations, double& relative, std::vector<double>& work) {
+int jacobi_pcg(const int* ptr, const int* col, const MatrixValue* val, const MatrixValue* rest, int n,
+               const double* b, double* x, double tol, int max_iterations, double& relative,
+               std::vector<double>& work) {
   work.resize(4 * static_cast<std::size_t>(n));
   double* r = work.data();
   double* z = r + n;
@@ -65,9 +66,10 @@ int jacobi_pcg(const int* ptr, const int* col, const double* val, int n, const d
     for (int i = 0; i < n; ++i) {
       double ax = 0.0, d = 1.0;
       for (int k = ptr[i]; k < ptr[i + 1]; ++k) {
-        ax += val[k] * x[col[k]];
+        ax += static_cast<double>(val[k]) * x[col[k]];
         if (col[k] == i) d = val[k];
       }
+      ax += static_cast<double>(rest[i]) * x[i];
       const double ri = b[i] - ax;
       r[i] = ri;
       z[i] = ri / d;
@@ -87,8 +89,7 @@ int jacobi_pcg(const int* ptr, const int* col, const double* val, int n, const d
       double pq_l = 0.0;
 #pragma omp for schedule(static)
       for (int i = 0; i < n; ++i) {
-        double s = 0.0;
-        for (int k = ptr[i]; k < ptr[i + 1]; ++k) s += val[k] * p[col[k]];
+        const double s = row_times(col, val, ptr[i], ptr[i + 1], p) + static_cast<double>(rest[i]) * p[i];
         q[i] = s;
         pq_l += p[i] * s;
       }
@@ -149,7 +150,8 @@ double dot(const double* a, const double* b, int n, std::vector<double>& part) {
 }  // namespace
 
 /// Conjugate gradients preconditioned by one AMG V-cycle (mps/amg.hpp), warm-started from x.
-int amg_pcg(const int* ptr, const int* col, const double* val, int n, const double* b, double* x, double tol,
+int amg_pcg(const int* ptr, const int* col, const MatrixValue* val, const MatrixValue* rest, int n, const double* b,
+            double* x, double tol,
             int max_iterations, double& relative, AmgPreconditioner& amg, std::vector<double>& work) {
   work.resize(4 * static_cast<std::size_t>(n));
   double* r = work.data();
@@ -159,9 +161,7 @@ int amg_pcg(const int* ptr, const int* col, const double* val, int n, const doub
   std::vector<double> part;
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < n; ++i) {
-    double s = 0.0;
-    for (int k = ptr[i]; k < ptr[i + 1]; ++k) s += val[k] * x[col[k]];
-    r[i] = b[i] - s;
+    r[i] = b[i] - (row_times(col, val, ptr[i], ptr[i + 1], x) + static_cast<double>(rest[i]) * x[i]);
   }
   const double bnorm = std::sqrt(dot(b, b, n, part));
   const double target = tol * (bnorm > 0.0 ? bnorm : 1.0);
@@ -175,8 +175,7 @@ int amg_pcg(const int* ptr, const int* col, const double* val, int n, const doub
     while (rnorm > target && it < max_iterations) {
 #pragma omp parallel for schedule(static)
       for (int i = 0; i < n; ++i) {
-        double s = 0.0;
-        for (int k = ptr[i]; k < ptr[i + 1]; ++k) s += val[k] * p[col[k]];
+        const double s = row_times(col, val, ptr[i], ptr[i + 1], p) + static_cast<double>(rest[i]) * p[i];
         q[i] = s;
       }
       const double pq = dot(p, q, n, part);
@@ -251,7 +250,7 @@ std::size_t PressureSolver::regularise_floating(std::size_t m, double shift) {
   std::size_t floating = 0;
   std::vector<std::uint8_t> counted(m, 0);
   std::vector<double> sum(m, 0.0), count(m, 0.0);
-  double* val = a_.valuePtr();
+  MatrixValue* val = a_.valuePtr();
   for (std::size_t r = 0; r < m; ++r) {
     if (reached_[r]) continue;
     const int root = find_root(parent_, static_cast<int>(r));
@@ -263,7 +262,11 @@ std::size_t PressureSolver::regularise_floating(std::size_t m, double shift) {
     sum[static_cast<std::size_t>(root)] += b_[static_cast<Eigen::Index>(r)];
     count[static_cast<std::size_t>(root)] += 1.0;
     for (int k = outer[r]; k < outer[r + 1]; ++k)
-      if (inner[k] == static_cast<int>(r)) val[k] *= (1.0 + shift);
+      if (inner[k] == static_cast<int>(r)) {
+        const double d = (static_cast<double>(val[k]) + static_cast<double>(rest_[r])) * (1.0 + shift);
+        val[k] = static_cast<MatrixValue>(d);
+        rest_[r] = static_cast<MatrixValue>(d - static_cast<double>(val[k]));
+      }
   }
   for (std::size_t r = 0; r < m; ++r)
     if (const int root = floating_root_[r]; root >= 0)
@@ -307,11 +310,12 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
   row_count_.assign(static_cast<std::size_t>(m) + 1, 0);
   grounded_.assign(static_cast<std::size_t>(m), 0);
   a_.resize(m, m);
+  rest_.resize(static_cast<std::size_t>(m));
   b_.resize(m);
   x_.resize(m);
   auto fill_row = [&](std::size_t i, int r, int start, std::size_t limit) -> int {
     int* inner = a_.innerIndexPtr();
-    double* val = a_.valuePtr();
+    MatrixValue* val = a_.valuePtr();
     if (static_cast<std::size_t>(start) >= limit) return -1;
     int pos = start + 1;
     double diag = 0.0;
@@ -322,8 +326,9 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
       const double dx = ps.x[j] - ps.x[i], dy = ps.y[j] - ps.y[i];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= lap.re2) continue;
-      const double a = lap(r2);
-      diag += a;
+      // rounded to the stored type first, so that the row sums what it stores (mps/amg.hpp)
+      const auto a = static_cast<MatrixValue>(lap(r2));
+      diag += static_cast<double>(a);
       if (unknown_[j] >= 0) {
         if (static_cast<std::size_t>(pos) >= limit) return -1;
         inner[pos] = unknown_[j];
@@ -337,11 +342,16 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
     // A row with no neighbour in the Laplacian (an isolated particle not flagged as surface) has
     // no equation; a shift proportional to its zero diagonal cannot regularise it. It gets
     // p = 0, the pressure of a splash.
-    val[start] = diag > 0.0 ? diag : 1.0;
+    // The diagonal is the sum of the row's stored coefficients, in double: the stored entry and
+    // its remainder rest_ (mps/amg.hpp), so that the rows of the operator CG solves sum to zero
+    // as the Laplacian's do, to round-off of double, not of the stored type.
+    const double d = diag > 0.0 ? diag : 1.0;
+    val[start] = static_cast<MatrixValue>(d);
+    rest_[static_cast<std::size_t>(r)] = static_cast<MatrixValue>(d - static_cast<double>(val[start]));
     // insertion sort of the row by column (rows are short)
     for (int p = start + 1; p < pos; ++p) {
       const int ci = inner[p];
-      const double cv = val[p];
+      const MatrixValue cv = val[p];
       int q = p - 1;
       while (q >= start && inner[q] > ci) {
         inner[q + 1] = inner[q];
@@ -442,7 +452,11 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
   auto run = [&](auto& cg) {
     cg.setTolerance(opt.ppe_tolerance);
     cg.setMaxIterations(opt.ppe_max_iterations);
-    cg.compute(a_);
+    // Eigen's incomplete Cholesky works in the matrix's own type: a double copy of the stored
+    // entries (this preconditioner is not the default, and is the slowest; docs/mps-method.md 6)
+    Eigen::SparseMatrix<double, Eigen::RowMajor, int> a = a_.cast<double>();
+    for (int r = 0; r < m; ++r) a.coeffRef(r, r) += static_cast<double>(rest_[static_cast<std::size_t>(r)]);
+    cg.compute(a);
     x_ = cg.solveWithGuess(b_, x_);
     res.iterations = static_cast<int>(cg.iterations());
     res.relative_residual = cg.error();
@@ -466,15 +480,17 @@ PpeResult PressureSolver::solve(ParticleSet& ps, const NeighbourList& nl,
     }
   }
   if (use_amg) {
-    res.iterations = amg_pcg(a_.outerIndexPtr(), a_.innerIndexPtr(), a_.valuePtr(), m, b_.data(), x_.data(),
+    res.iterations = amg_pcg(a_.outerIndexPtr(), a_.innerIndexPtr(), a_.valuePtr(), rest_.data(), m, b_.data(), x_.data(),
                              opt.ppe_tolerance, opt.ppe_max_iterations, res.relative_residual, amg_, work_);
     res.converged = std::isfinite(res.relative_residual) && res.relative_residual <= opt.ppe_tolerance;
   } else if (opt.preconditioner != Preconditioner::incomplete_cholesky) {
-    res.iterations = jacobi_pcg(a_.outerIndexPtr(), a_.innerIndexPtr(), a_.valuePtr(), m, b_.data(), x_.data(),
+    res.iterations = jacobi_pcg(a_.outerIndexPtr(), a_.innerIndexPtr(), a_.valuePtr(), rest_.data(), m, b_.data(), x_.data(),
                                 opt.ppe_tolerance, opt.ppe_max_iterations, res.relative_residual, work_);
     res.converged = std::isfinite(res.relative_residual) && res.relative_residual <= opt.ppe_tolerance;
   } else {
-    Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double, Eigen::RowMajor, int>, Eigen::Lower | Eigen::Upper,
+                             Eigen::IncompleteCholesky<double>>
+        cg;
     run(cg);
   }
   if (res.floating_clusters > 0) floating_level(static_cast<std::size_t>(m));

@@ -33,10 +33,11 @@ class PressureSolver {
                   const std::vector<double>& source, const LaplacianCoefficient& lap, const Options& opt);
 
  private:
-  using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
+  using Matrix = Eigen::SparseMatrix<MatrixValue, Eigen::RowMajor, int>;  // entries: mps/amg.hpp
   std::size_t regularise_floating(std::size_t unknowns, double shift);
   void floating_level(std::size_t unknowns);
   Matrix a_;
+  std::vector<MatrixValue> rest_;  ///< per row: A_ii - its stored entry (the diagonal in double)
   Eigen::VectorXd b_, x_;
   std::vector<int> unknown_;  ///< particle -> unknown index, -1 for Dirichlet / not solved
   std::vector<int> row_count_;
@@ -45,7 +46,7 @@ class PressureSolver {
   std::vector<int> parent_;
   std::vector<std::uint8_t> reached_;  ///< per unknown: connected to a Dirichlet particle
   std::vector<int> stack_;
-  std::vector<double> work_;  ///< CG vectors r, z, p, q
+  std::vector<double> work_;  ///< CG vectors r, z, p, q; before them, the AMG setup's positions
   AmgPreconditioner amg_;
   std::vector<double> ux_, uy_;  ///< positions of the unknowns (AMG aggregation)
   std::vector<int> floating_root_;  ///< unknown -> root of its floating cluster, -1 if grounded
