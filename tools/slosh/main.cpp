@@ -1,5 +1,7 @@
 // The slosh command line: run, check, schema. Every user error ends with a short message and a
 // specific exit code (docs/running.md).
+#include <malloc.h>
+
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -68,6 +70,15 @@ fw::RunOptions options_for(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // glibc gives an array above its mapping threshold pages of its own and unmaps them when it is
+  // freed, and returns the top of the heap above the trim threshold. A step frees and allocates
+  // the same transient arrays every time (the AMG setup's A P product), so those pages were fresh
+  // at every step: 4.7 times the page faults of keeping them. Kept in the heap up to 32 MB an
+  // array (glibc's largest threshold) and never trimmed, they are reused, and what the step frees
+  // is there for the next allocation (a checkpoint's copies), which does not raise the peak
+  // (docs/mps-method.md, section 6).
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
   try {
     const Args a = parse(argc, argv);
     if (a.command == "help") {
