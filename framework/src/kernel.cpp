@@ -393,9 +393,8 @@ void Simulation::write_checkpoint(const std::string& why) {
     w.write("couplers", State{});
   }
   for (const auto& m : modules_) {
-    State ms;
-    m->save_state(ms);
-    w.write("modules/" + m->name(), ms);
+    const std::string path = "modules/" + m->name();
+    m->write_state([&](const State& part) { w.write(path, part); });
   }
   for (const auto& c : couplers_) {
     State cs;

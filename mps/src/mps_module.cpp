@@ -365,16 +365,18 @@ void MpsModule::advance(double dt, bool may_split) {
   search_.build(ps_, ns, cutoff_, nl_);
   timing_.neighbours += since(tn);
   last_collisions_ = 0;
+  // The collision step's velocity changes go into the gradient's arrays, free until step 4.
   if (opt_.guard == CloseGuard::collision)
     last_collisions_ = static_cast<std::int64_t>(
-        collide(ps_, nl_, opt_.collision_distance * l0, opt_.restitution, dt, cdu_, cdv_));
+        collide(ps_, nl_, opt_.collision_distance * l0, opt_.restitution, dt, grad_.gx, grad_.gy));
   else if (opt_.guard == CloseGuard::dynamic_stabilisation)
     last_collisions_ = static_cast<std::int64_t>(
-        dynamic_stabilisation(ps_, nl_, opt_.collision_distance * l0, dt, cdu_, cdv_));
+        dynamic_stabilisation(ps_, nl_, opt_.collision_distance * l0, dt, grad_.gx, grad_.gy));
   collisions_ += last_collisions_;
   const bool aux = opt_.surface_auxiliary == SurfaceAuxiliary::asymmetry;
   const int min_fluid = opt_.min_fluid_neighbours;
-  number_density(ps_, nl_, ns, c_n_.re, c_n_.n0, l0, n_star_, &rate_star_, aux ? &asym_ : nullptr,
+  // the rate at r* goes into source_, which step 3 turns into the source in place
+  number_density(ps_, nl_, ns, c_n_.re, c_n_.n0, l0, n_star_, &source_, aux ? &asym_ : nullptr,
                  min_fluid > 0 ? &fluid_count_ : nullptr, std::max({c_n_.re, c_g_.re, c_l_.re}));
   surface_.resize(ns);
   const double n0 = c_n_.n0;
@@ -402,7 +404,7 @@ void MpsModule::advance(double dt, bool may_split) {
     if (opt_.source == SourceModel::standard) {
       s = k_std * (n_star_[i] - n0) / n0;  // standard source: Koshizuka & Oka 1996 (formulation.md, section 5)
     } else {
-      s = k_hs * rate_star_[i];  // HS: Khayyer & Gotoh 2009 (formulation.md, section 5)
+      s = k_hs * source_[i];  // the rate at r*; HS: Khayyer & Gotoh 2009 (formulation.md, section 5)
     }
     if (ecs || gamma > 0.0) {
       // accumulated compression at step k, optionally bounded (ecs_error_limit; none by default:
@@ -440,8 +442,9 @@ void MpsModule::advance(double dt, bool may_split) {
                     !opt_.load_momentum_balance);
   const double cap = 1.0 + opt_.restitution;
   std::int64_t capped = 0;
-  cdu_.resize(nf);  // the collision step's scratch, free again: the correction du, dv
-  cdv_.resize(nf);
+  // The correction du, dv overwrites the gradient it is computed from (grad_.gx, gy: du, dv).
+  std::vector<double>& cdu = grad_.gx;
+  std::vector<double>& cdv = grad_.gy;
   double reach = 0.0;  // the largest |u* + du|^2 of the step
 #pragma omp parallel for schedule(static) reduction(max : reach) reduction(+ : capped)
   for (std::size_t i = 0; i < nf; ++i) {
@@ -458,8 +461,8 @@ void MpsModule::advance(double dt, bool may_split) {
         ++capped;
       }
     }
-    cdu_[i] = du;
-    cdv_[i] = dv;
+    cdu[i] = du;
+    cdv[i] = dv;
     const double un = ps_.u[i] + du, vn = ps_.v[i] + dv;
     reach = std::max(reach, un * un + vn * vn);
   }
@@ -472,7 +475,7 @@ void MpsModule::advance(double dt, bool may_split) {
   if (may_split && opt_.max_displacement > 0.0 && reach > reach_limit * reach_limit) {
     std::size_t far = 0;
     for (std::size_t i = 0; i < nf; ++i) {
-      const double un = ps_.u[i] + cdu_[i], vn = ps_.v[i] + cdv_[i];
+      const double un = ps_.u[i] + cdu[i], vn = ps_.v[i] + cdv[i];
       if (un * un + vn * vn == reach) {
         far = i;
         break;
@@ -490,7 +493,7 @@ void MpsModule::advance(double dt, bool may_split) {
   double amax = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : amax)
   for (std::size_t i = 0; i < nf; ++i) {
-    const double du = cdu_[i], dv = cdv_[i];
+    const double du = cdu[i], dv = cdv[i];
     ps_.u[i] += du;
     ps_.v[i] += dv;
     ps_.x[i] += dt * du;
@@ -818,18 +821,43 @@ void MpsModule::summarize(Json& s) const {
 void MpsModule::finish(double) {}
 
 void MpsModule::save_state(State& s) const {
+  save_state_in_parts(s, [](State&) {});
+}
+
+void MpsModule::write_state(const std::function<void(const State&)>& write) const {
+  State s;
+  save_state_in_parts(s, [&](State& part) {
+    write(part);
+    part.clear();
+  });
+  write(s);
+}
+
+void MpsModule::save_state_in_parts(State& s, const std::function<void(State&)>& flush) const {
   s.set("x", ps_.x);
+  flush(s);
   s.set("y", ps_.y);
+  flush(s);
   s.set("u", ps_.u);
+  flush(s);
   s.set("v", ps_.v);
+  flush(s);
   s.set("p", ps_.p);
+  flush(s);
   s.set("n", ps_.n);
+  flush(s);
   s.set("id", ps_.id);
+  flush(s);
   s.set("rate", rate_);
+  flush(s);
   s.set("visc_x", visc_x_);
+  flush(s);
   s.set("visc_y", visc_y_);
+  flush(s);
   s.set("nref", nref_);
+  flush(s);
   s.set("surface", surface_);
+  flush(s);
   s.set("steps", steps_);
   s.set("since_refresh", since_refresh_);
   s.set("time", time_);
@@ -856,8 +884,11 @@ void MpsModule::save_state(State& s) const {
   s.set("sensor_peak", sensor_peak_);
   s.set("sensor_peak_time", sensor_peak_time_);
   s.set("grad_wx", grad_.wx);
+  flush(s);
   s.set("grad_wy", grad_.wy);
+  flush(s);
   s.set("grad_wm", grad_.wm);
+  flush(s);
 }
 
 void MpsModule::restore_state(const State& s) {

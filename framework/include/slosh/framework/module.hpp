@@ -4,6 +4,7 @@
 // block, initialize(t0), then per step max_time_step(), step(t, dt) (possibly several times
 // within an implicit coupling iteration, with restore_state() between), record(t), and at
 // output times write_snapshot(); at the end summarize() and finish().
+#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -59,6 +60,15 @@ class Module {
   /// was.
   virtual void save_state(State& s) const = 0;
   virtual void restore_state(const State& s) = 0;
+  /// The state for a checkpoint, handed to `write` in one or more parts whose keys together are
+  /// save_state()'s (a part's keys are added to the module's group; parts share no key or
+  /// group). The default hands over save_state() whole. A module with large arrays may hand
+  /// them over a few at a time, so that a checkpoint does not hold a copy of all of them at once.
+  virtual void write_state(const std::function<void(const State&)>& write) const {
+    State s;
+    save_state(s);
+    write(s);
+  }
 
   /// Quantities this module publishes (`tank.kinematics`, ...) and the ones it accepts.
   [[nodiscard]] virtual std::vector<std::string> provides() const { return {}; }

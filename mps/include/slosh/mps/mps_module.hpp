@@ -39,6 +39,9 @@ class MpsModule : public framework::Module {
   void step(double t, double dt) override;
   void save_state(framework::State& s) const override;
   void restore_state(const framework::State& s) override;
+  /// save_state() in parts of one particle array each: a checkpoint then holds one array's copy
+  /// at a time (it held twelve, 8 MB at 85,000 particles, and was the run's peak memory).
+  void write_state(const std::function<void(const framework::State&)>& write) const override;
 
   [[nodiscard]] std::vector<std::string> provides() const override;
   [[nodiscard]] std::vector<std::string> accepts() const override;
@@ -96,8 +99,10 @@ class MpsModule : public framework::Module {
   PressureSolver solver_;
 
   // Fields of the step (see the header comment); rate = D, visc = nu lap(u) at r^k.
+  /// Sets save_state()'s keys in s, calling flush(s) after each particle array.
+  void save_state_in_parts(framework::State& s, const std::function<void(framework::State&)>& flush) const;
   std::vector<double> rate_, visc_x_, visc_y_, nref_;
-  std::vector<double> n_star_, rate_star_, asym_, source_, pmin_, u_old_, v_old_, cdu_, cdv_;
+  std::vector<double> n_star_, asym_, source_, pmin_, u_old_, v_old_;
   std::vector<double> body_x_, body_y_;  ///< f_body at r^k (momentum-balance loads)
   std::vector<std::uint8_t> surface_;
   std::vector<std::uint16_t> fluid_count_;  ///< fluid neighbours within re of the number density (isolation test)
