@@ -37,32 +37,65 @@ SnapshotWriter::SnapshotWriter(std::string directory, std::string grid)
 }
 
 void SnapshotWriter::write(const Snapshot& s, double time, std::int64_t step) {
+  File f = begin(time, step, s.points());
+  for (const auto& [frame, xyz] : s.geometries()) f.geometry(frame, xyz.data());
+  for (const auto& field : s.fields()) {
+    if (field.kind == 0) f.scalar(field.name, field.real.data());
+    else if (field.kind == 1) f.vector3(field.name, field.real.data());
+    else f.integer(field.name, field.whole.data());
+  }
+  f.finish();
+}
+
+SnapshotWriter::File SnapshotWriter::begin(double time, std::int64_t step, std::size_t points) {
   char name[64];
   std::snprintf(name, sizeof(name), "%06zu", next_index_++);
-  Entry e{time, step, "snapshots/" + grid_ + "_" + name + ".h5", s.points(), {}, {}};
-  const auto path = (std::filesystem::path(dir_) / e.file).string();
-  const auto tmp = path + ".tmp";
-  {
-    auto f = h5::create_file(tmp);
-    h5::write_doubles(f, "time", &time, 1);
-    h5::write_int64(f, "step", &step, 1);
-    for (const auto& [frame, xyz] : s.geometries()) {
-      const std::string ds = frame == "tank" ? "position" : "position_" + frame;
-      h5::write_doubles(f, ds, xyz.data(), s.points(), 3);
-      e.frames.push_back(frame);
-    }
-    for (const auto& field : s.fields()) {
-      if (field.kind == 0) h5::write_doubles(f, field.name, field.real.data(), s.points());
-      else if (field.kind == 1) h5::write_doubles(f, field.name, field.real.data(), s.points(), 3);
-      else h5::write_int32(f, field.name, field.whole.data(), s.points());
-      e.fields.emplace_back(field.name, field.kind);
-    }
-  }
+  Entry e{time, step, "snapshots/" + grid_ + "_" + name + ".h5", points, {}, {}};
+  auto path = (std::filesystem::path(dir_) / e.file).string();
+  return {*this, std::move(e), std::move(path)};
+}
+
+SnapshotWriter::File::File(SnapshotWriter& w, Entry e, std::string path)
+    : w_(&w), e_(std::move(e)), path_(std::move(path)), tmp_(path_ + ".tmp") {
+  f_ = std::make_unique<h5::Handle>(h5::create_file(tmp_));
+  h5::write_doubles(*f_, "time", &e_.time, 1);
+  h5::write_int64(*f_, "step", &e_.step, 1);
+}
+
+SnapshotWriter::File::File(File&&) noexcept = default;
+
+SnapshotWriter::File::~File() {
+  if (done_ || !f_) return;
+  f_.reset();
   std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw FileError(path, "cannot move the snapshot into place: " + ec.message());
-  entries_.push_back(std::move(e));
-  for (const auto& frame : entries_.back().frames) write_xdmf(frame);
+  std::filesystem::remove(tmp_, ec);
+}
+
+void SnapshotWriter::File::geometry(const std::string& frame, const double* xyz) {
+  h5::write_doubles(*f_, frame == "tank" ? "position" : "position_" + frame, xyz, e_.points, 3);
+  e_.frames.push_back(frame);
+}
+void SnapshotWriter::File::scalar(const std::string& name, const double* values) {
+  h5::write_doubles(*f_, name, values, e_.points);
+  e_.fields.emplace_back(name, 0);
+}
+void SnapshotWriter::File::vector3(const std::string& name, const double* xyz) {
+  h5::write_doubles(*f_, name, xyz, e_.points, 3);
+  e_.fields.emplace_back(name, 1);
+}
+void SnapshotWriter::File::integer(const std::string& name, const std::int32_t* values) {
+  h5::write_int32(*f_, name, values, e_.points);
+  e_.fields.emplace_back(name, 2);
+}
+
+void SnapshotWriter::File::finish() {
+  f_.reset();  // closes the file
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) throw FileError(path_, "cannot move the snapshot into place: " + ec.message());
+  done_ = true;
+  w_->entries_.push_back(std::move(e_));
+  for (const auto& frame : w_->entries_.back().frames) w_->write_xdmf(frame);
 }
 
 void SnapshotWriter::write_xdmf(const std::string& frame) const {

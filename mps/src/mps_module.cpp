@@ -702,44 +702,45 @@ void MpsModule::record(double t) {
 }
 
 void MpsModule::write_snapshot(framework::SnapshotWriter& w, double, std::int64_t) const {
+  // Array by array through one buffer, in the order a Snapshot would hold them: the file is the
+  // same, and the step's peak memory is not raised by eight arrays at once.
   const std::size_t n = ps_.size();
-  framework::Snapshot s(n);
-  std::vector<double> pos(3 * n), vel(3 * n);
+  auto f = w.begin(time_, steps_, n);
+  std::vector<double> buf(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
-    pos[3 * i] = ps_.x[i];
-    pos[3 * i + 1] = ps_.y[i];
-    pos[3 * i + 2] = 0.0;
-    vel[3 * i] = ps_.u[i] * (i < ps_.fluid);
-    vel[3 * i + 1] = ps_.v[i] * (i < ps_.fluid);
-    vel[3 * i + 2] = 0.0;
+    buf[3 * i] = ps_.x[i];
+    buf[3 * i + 1] = ps_.y[i];
+    buf[3 * i + 2] = 0.0;
   }
+  f.geometry("tank", buf.data());
   if (moving_ && context().config.at("outputs").at("inertial_positions").get<bool>()) {
     const double c = std::cos(kin_.angle), sn = std::sin(kin_.angle);
-    std::vector<double> in(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
       const double rx = ps_.x[i] - kin_.reference_point[0], ry = ps_.y[i] - kin_.reference_point[1];
-      in[3 * i] = kin_.position[0] + c * rx - sn * ry;
-      in[3 * i + 1] = kin_.position[1] + sn * rx + c * ry;
-      in[3 * i + 2] = 0.0;
+      buf[3 * i] = kin_.position[0] + c * rx - sn * ry;
+      buf[3 * i + 1] = kin_.position[1] + sn * rx + c * ry;
+      buf[3 * i + 2] = 0.0;
     }
-    s.geometry("tank", std::move(pos));
-    s.geometry("inertial", std::move(in));
-  } else {
-    s.geometry("tank", std::move(pos));
+    f.geometry("inertial", buf.data());
   }
-  s.vector3("velocity", std::move(vel));
-  std::vector<double> p(ps_.p.begin(), ps_.p.end()), nd(n, 0.0);
-  for (std::size_t i = ps_.solved(); i < n; ++i) p[i] = 0.0;
-  for (std::size_t i = 0; i < ps_.solved() && i < ps_.n.size(); ++i) nd[i] = ps_.n[i];
-  s.scalar("pressure", std::move(p));
-  s.scalar("number_density", std::move(nd));
-  std::vector<std::int32_t> kind(n), fs(n, 0), id(ps_.id.begin(), ps_.id.end());
-  for (std::size_t i = 0; i < n; ++i) kind[i] = static_cast<std::int32_t>(ps_.kind[i]);
-  for (std::size_t i = 0; i < surface_.size() && i < n; ++i) fs[i] = surface_[i];
-  s.integer("kind", std::move(kind));
-  s.integer("free_surface", std::move(fs));
-  s.integer("id", std::move(id));
-  w.write(s, time_, steps_);
+  for (std::size_t i = 0; i < n; ++i) {
+    buf[3 * i] = ps_.u[i] * (i < ps_.fluid);
+    buf[3 * i + 1] = ps_.v[i] * (i < ps_.fluid);
+    buf[3 * i + 2] = 0.0;
+  }
+  f.vector3("velocity", buf.data());
+  for (std::size_t i = 0; i < n; ++i) buf[i] = i < ps_.solved() ? ps_.p[i] : 0.0;
+  f.scalar("pressure", buf.data());
+  for (std::size_t i = 0; i < n; ++i) buf[i] = i < ps_.solved() && i < ps_.n.size() ? ps_.n[i] : 0.0;
+  f.scalar("number_density", buf.data());
+  buf = {};
+  std::vector<std::int32_t> ints(n);
+  for (std::size_t i = 0; i < n; ++i) ints[i] = static_cast<std::int32_t>(ps_.kind[i]);
+  f.integer("kind", ints.data());
+  for (std::size_t i = 0; i < n; ++i) ints[i] = i < surface_.size() ? surface_[i] : 0;
+  f.integer("free_surface", ints.data());
+  f.integer("id", ps_.id.data());
+  f.finish();
 }
 
 double MpsModule::volume_drift() const {

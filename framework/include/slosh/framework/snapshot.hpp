@@ -4,12 +4,17 @@
 // atomically after each snapshot. One XDMF file per frame: `<grid>.xdmf` (tank frame) and, when
 // the tank moves, `<grid>_inertial.xdmf`.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "slosh/framework/state.hpp"
 
 namespace slosh::framework {
+
+namespace h5 {
+class Handle;
+}
 
 /// The point data of one snapshot, assembled by a module.
 class Snapshot {
@@ -41,9 +46,12 @@ class Snapshot {
 
 class SnapshotWriter {
  public:
+  class File;
   /// `directory` is the run's output folder; files go to `snapshots/` inside it.
   SnapshotWriter(std::string directory, std::string grid);
   void write(const Snapshot& s, double time, std::int64_t step);
+  /// Starts a snapshot of `points` points that is handed over one array at a time (File).
+  File begin(double time, std::int64_t step, std::size_t points);
   void save_state(State& s) const;
   /// Restores the snapshots written so far. Those whose file is not in this writer's folder (a
   /// restart into another folder) are dropped, so that the XDMF names only files that exist;
@@ -65,6 +73,31 @@ class SnapshotWriter {
   std::string dir_, grid_;
   std::vector<Entry> entries_;
   std::size_t next_index_ = 0;  ///< number of the next file (entries may have been dropped)
+};
+
+/// One snapshot being written, array by array: each array is written when it is handed over and
+/// not kept, so a module can assemble its arrays one at a time in one buffer (a Snapshot holds
+/// them all at once: 6-8 MB at 85,000 particles). finish() moves the file into place and adds it
+/// to the XDMF files; a File dropped unfinished removes its temporary file.
+class SnapshotWriter::File {
+ public:
+  File(File&&) noexcept;
+  File& operator=(File&&) = delete;
+  ~File();
+  void geometry(const std::string& frame, const double* xyz);  ///< x, y, z per point
+  void scalar(const std::string& name, const double* values);
+  void vector3(const std::string& name, const double* xyz);
+  void integer(const std::string& name, const std::int32_t* values);
+  void finish();
+
+ private:
+  friend class SnapshotWriter;
+  File(SnapshotWriter& w, Entry e, std::string path);
+  SnapshotWriter* w_;
+  Entry e_;
+  std::string path_, tmp_;
+  std::unique_ptr<h5::Handle> f_;
+  bool done_ = false;
 };
 
 }  // namespace slosh::framework
