@@ -3,7 +3,8 @@
 // preCICE-style lifecycle). The kernel calls, in order: construction from the resolved JSON
 // block, initialize(t0), then per step max_time_step(), step(t, dt) (possibly several times
 // within an implicit coupling iteration, with restore_state() between), record(t), and at
-// output times write_snapshot(); at the end summarize() and finish().
+// output times write_snapshot(), at checkpoints write_state(); at the end summarize() and
+// finish().
 #include <functional>
 #include <limits>
 #include <memory>

@@ -98,9 +98,10 @@ class MpsModule : public framework::Module {
   NeighbourList nl_;
   PressureSolver solver_;
 
-  // Fields of the step (see the header comment); rate = D, visc = nu lap(u) at r^k.
   /// Sets save_state()'s keys in s, calling flush(s) after each particle array.
   void save_state_in_parts(framework::State& s, const std::function<void(framework::State&)>& flush) const;
+
+  // Fields of the step (see the header comment); rate = D, visc = nu lap(u) at r^k.
   std::vector<double> rate_, visc_x_, visc_y_, nref_;
   std::vector<double> n_star_, asym_, source_, pmin_, u_old_, v_old_;
   std::vector<double> body_x_, body_y_;  ///< f_body at r^k (momentum-balance loads)
