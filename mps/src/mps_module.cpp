@@ -835,30 +835,23 @@ void MpsModule::write_state(const std::function<void(const State&)>& write) cons
 }
 
 void MpsModule::save_state_in_parts(State& s, const std::function<void(State&)>& flush) const {
-  s.set("x", ps_.x);
-  flush(s);
-  s.set("y", ps_.y);
-  flush(s);
-  s.set("u", ps_.u);
-  flush(s);
-  s.set("v", ps_.v);
-  flush(s);
-  s.set("p", ps_.p);
-  flush(s);
-  s.set("n", ps_.n);
-  flush(s);
-  s.set("id", ps_.id);
-  flush(s);
-  s.set("rate", rate_);
-  flush(s);
-  s.set("visc_x", visc_x_);
-  flush(s);
-  s.set("visc_y", visc_y_);
-  flush(s);
-  s.set("nref", nref_);
-  flush(s);
-  s.set("surface", surface_);
-  flush(s);
+  // a particle array, then the flush that lets a checkpoint write it before the next is copied
+  auto array = [&](const char* key, const auto& values) {
+    s.set(key, values);
+    flush(s);
+  };
+  array("x", ps_.x);
+  array("y", ps_.y);
+  array("u", ps_.u);
+  array("v", ps_.v);
+  array("p", ps_.p);
+  array("n", ps_.n);
+  array("id", ps_.id);
+  array("rate", rate_);
+  array("visc_x", visc_x_);
+  array("visc_y", visc_y_);
+  array("nref", nref_);
+  array("surface", surface_);
   s.set("steps", steps_);
   s.set("since_refresh", since_refresh_);
   s.set("time", time_);
@@ -884,12 +877,9 @@ void MpsModule::save_state_in_parts(State& s, const std::function<void(State&)>&
   s.set("moving", static_cast<std::int64_t>(moving_));
   s.set("sensor_peak", sensor_peak_);
   s.set("sensor_peak_time", sensor_peak_time_);
-  s.set("grad_wx", grad_.wx);
-  flush(s);
-  s.set("grad_wy", grad_.wy);
-  flush(s);
-  s.set("grad_wm", grad_.wm);
-  flush(s);
+  array("grad_wx", grad_.wx);
+  array("grad_wy", grad_.wy);
+  array("grad_wm", grad_.wm);
 }
 
 void MpsModule::restore_state(const State& s) {

@@ -26,10 +26,13 @@ std::string text_of(double v) {
 }
 
 /// Cells of size l0 along [a, b): count, warning when (b - a) is not a whole number of cells.
-long cells(double a, double b, double l0, const std::string& what, std::vector<std::string>& warn) {
+long cells(double a, double b, double l0, const std::string& what, std::vector<std::string>& warn,
+           bool* whole = nullptr) {
   const double c = (b - a) / l0;
   const long n = std::lround(c);
-  if (std::abs(c - static_cast<double>(n)) > 1e-6 * std::max(1.0, c)) {
+  const bool is_whole = std::abs(c - static_cast<double>(n)) <= 1e-6 * std::max(1.0, c);
+  if (whole != nullptr) *whole = is_whole;
+  if (!is_whole) {
     std::ostringstream os;
     os << what << ": " << (b - a) << " m is " << c << " particle spacings, not a whole number; "
        << std::floor(c) << " cells are filled";
@@ -44,8 +47,9 @@ void add_tank(Scene& sc, const Json& tank, double l0) {
   const int W = tank.at("wall_layers").get<int>(), D = tank.at("dummy_layers").get<int>();
   const int T = W + D;
   sc.has_tank = true;
-  const long nx = cells(0.0, L, l0, "scene.tank.length", sc.warnings);
-  const long ny = cells(0.0, H, l0, "scene.tank.height", sc.warnings);
+  bool whole_x = true, whole_y = true;
+  const long nx = cells(0.0, L, l0, "scene.tank.length", sc.warnings, &whole_x);
+  const long ny = cells(0.0, H, l0, "scene.tank.height", sc.warnings, &whole_y);
   // The far wall and the roof stand on the filled cells, at nx l0 and ny l0: placed at a length
   // or height that is not a whole number of spacings (the warning above), they left a gap of up
   // to one spacing in the walls' lattice at the corners (at H = 0.51 m and l0 = 4 mm the side
@@ -53,16 +57,16 @@ void add_tank(Scene& sc, const Json& tank, double l0) {
   // that reached the roof left the tank there).
   // (A whole number of spacings keeps the given value itself, not n l0, which may differ from it
   // in the last bit.)
-  auto wall_at = [&](double given, long n, const char* what) {
+  auto wall_at = [&](double given, long n, bool whole, const char* what) {
+    if (whole) return given;
     const double edge = static_cast<double>(n) * l0;
-    if (std::abs(given - edge) <= 1e-9 * std::max(1.0, given)) return given;
     std::ostringstream os;
     os << "scene.tank." << what << ": the wall stands at " << edge << " m, the filled cells' edge, not at " << given
        << " m";
     sc.warnings.push_back(os.str());
     return edge;
   };
-  const double Lw = wall_at(L, nx, "length"), Hw = wall_at(H, ny, "height");
+  const double Lw = wall_at(L, nx, whole_x, "length"), Hw = wall_at(H, ny, whole_y, "height");
   sc.interior = {0.0, Lw, 0.0, Hw};
   auto kind_of = [&](int depth) { return depth < W ? Kind::wall : Kind::dummy; };
   // Positions along one side: outside layers below 0, interior cells, outside layers above the top.
