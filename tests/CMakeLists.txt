@@ -139,3 +139,8 @@ endforeach()
 # the water run's file, and the committed record against a fresh write.
 add_test(NAME Spheric09WaterRecord.Check COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/spheric09-water-record check)
 set_tests_properties(Spheric09WaterRecord.Check PROPERTIES LABELS unit TIMEOUT 120)
+# No two tests share a name: ctest would give both the labels of either, and a default test
+# labelled `long` by its twin drops out of the default suite without a word.
+add_test(NAME CTestSuite.TestNamesAreUnique
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/unique-test-names ${PROJECT_BINARY_DIR})
+set_tests_properties(CTestSuite.TestNamesAreUnique PROPERTIES LABELS unit TIMEOUT 60)

@@ -112,6 +112,9 @@ SwayResult run_and_fit(const std::vector<std::string>& overrides, const std::str
 
 }  // namespace
 
+// The theory checks run in the default suite only: the long binary is built from this file
+// too, and two tests of one name would share their labels in ctest.
+#ifndef SLOSH_LONG_RUN
 TEST(SwayTheory, FaltinsenSeriesIsTheQuasiStaticTiltAtLowFrequency) {
   // omega -> 0: the surface tilts with the tank's acceleration, eta = (A omega^2 / g) x.
   SwayCase c{0.5, 0.25, 0.005, 1000.0, 0.0, 0.0, 0.0};
@@ -121,7 +124,6 @@ TEST(SwayTheory, FaltinsenSeriesIsTheQuasiStaticTiltAtLowFrequency) {
   }
 }
 
-#ifndef SLOSH_LONG_RUN
 TEST(SwayLinear, CoarseForcedAmplitudeRegression) {
   const auto r = run_and_fit(
       {"modules[fluid].particle_spacing=0.0125", "modules[fluid].scene.relaxation.duration=0.5",

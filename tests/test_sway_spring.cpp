@@ -193,6 +193,9 @@ double relative_error(double value, double reference) {
 
 }  // namespace
 
+// The theory checks run in the default suite only: the long binary is built from this file
+// too, and two tests of one name would share their labels in ctest.
+#ifndef SLOSH_LONG_RUN
 TEST(SwaySpringTheory, SloshingMassesAreTheWholeFluidInTheShallowLimitAndAFractionWhenDeep) {
   // Shallow: sum_n 8 / ((2n+1)^2 pi^2) = 1, every particle sloshes. Deep (h = L): the first
   // mode takes 8 tanh(pi) / pi^3 = 0.257 of the fluid.
@@ -260,7 +263,6 @@ TEST(DampedModesFit, RecoversTwoDampedModesFromNoisySamples) {
   EXPECT_NEAR(f.rms_residual, 1e-5, 2e-6);
 }
 
-#ifndef SLOSH_LONG_RUN
 const std::vector<std::string> kCoarse = {
     "modules[fluid].particle_spacing=0.01", "modules[fluid].scene.relaxation.duration=0.5",
     "simulation.end_time=4", "simulation.snapshot_interval=0"};
