@@ -144,3 +144,7 @@ set_tests_properties(Spheric09WaterRecord.Check PROPERTIES LABELS unit TIMEOUT 1
 add_test(NAME CTestSuite.TestNamesAreUnique
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/unique-test-names ${PROJECT_BINARY_DIR})
 set_tests_properties(CTestSuite.TestNamesAreUnique PROPERTIES LABELS unit TIMEOUT 60)
+# The moving-tank plot's figures (largest value, the measured one over the run's span, coupling
+# iterations) on a synthetic run folder with known answers, and its refusals of bad --measured.
+add_test(NAME PlotTank.SelfTest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_tank.py --selftest)
+set_tests_properties(PlotTank.SelfTest PROPERTIES LABELS unit TIMEOUT 120)
