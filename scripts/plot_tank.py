@@ -27,7 +27,6 @@ iterations per step and the steps that did not converge.
 Uses Debian's python3 (numpy, matplotlib): run it as a program, not with another python.
 """
 import argparse
-import csv
 import json
 import os
 import re
@@ -41,7 +40,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import slosh_runs as sr  # noqa: E402
+
+ROOT = sr.ROOT
 # degree of freedom: (rigid.csv column, label, factor from SI to the plotted unit, unit)
 DOFS = [("theta", "roll", 180.0 / np.pi, "deg"), ("x", "sway", 1e3, "mm"), ("y", "heave", 1e3, "mm")]
 
@@ -51,17 +53,11 @@ class PlotError(Exception):
 
 
 def read_series(path):
-    """Columns of a slosh CSV series by name (the unit in brackets stripped)."""
-    with open(path, newline="") as f:
-        rows = [r for r in csv.reader(f) if r]
-    if len(rows) < 2:
+    """Columns of a slosh CSV series by name (slosh_runs.read_series), refusing one without rows."""
+    s = sr.read_series(path)
+    if not s or len(next(iter(s.values()))) == 0:
         raise PlotError(path + ": no data rows")
-    names = [h.split(" [")[0] for h in rows[0]]
-    try:
-        data = np.array([[float(c) for c in r] for r in rows[1:]], dtype=float)
-    except ValueError as e:
-        raise PlotError(path + ": a value is not a number (" + str(e) + ")")
-    return {n: data[:, i] for i, n in enumerate(names)}
+    return s
 
 
 def read_columns(path, columns):
