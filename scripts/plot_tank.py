@@ -71,6 +71,12 @@ def read_columns(path, columns):
     return [rows[:, c - 1] for c in columns]
 
 
+def largest(t, v):
+    """The largest |v| and the time it occurs."""
+    k = int(np.argmax(np.abs(v)))
+    return abs(v[k]), t[k]
+
+
 def rigid_module(cfg, run):
     bodies = [m for m in cfg.get("modules", []) if m.get("type") == "rigid_body"]
     if not bodies:
@@ -128,17 +134,16 @@ def figures(run, measured=None, use_default=True):
         measured = default_measured(cfg, body, summary.get("case", ""))
     t = s["time"]
     col, label, factor, unit = dofs[0]
-    v = factor * s[col]
-    k = int(np.argmax(np.abs(v)))
+    big, at = largest(t, factor * s[col])
     out = {"case": summary.get("case", os.path.basename(os.path.normpath(run))), "dof": label,
-           "unit": unit, "largest": abs(v[k]), "at": t[k], "series": s, "dofs": dofs}
+           "unit": unit, "largest": big, "at": at, "series": s, "dofs": dofs}
     if measured is not None:
         path, column, mlabel = measured
         tm, vm = read_columns(path, [1, column])
         span = (tm >= t[0]) & (tm <= t[-1])
         if not span.any():
             raise PlotError("%s: no measured sample within the run's span %g-%g s" % (path, t[0], t[-1]))
-        out["measured"] = (tm, vm, mlabel)
+        out["measured"] = (tm[span], vm[span], mlabel)  # only the run's span is drawn
         out["measured_largest"] = float(np.max(np.abs(vm[span])))
         out["error"] = out["largest"] / out["measured_largest"] - 1.0
     cp = os.path.join(run, "coupling.csv")
@@ -173,11 +178,10 @@ def draw(f, png):
             col, label, factor, unit = what
             if col == f["dofs"][0][0] and "measured" in f:
                 tm, vm, mlabel = f["measured"]
-                keep = (tm >= t[0]) & (tm <= t[-1])
-                ax.plot(tm[keep], vm[keep], color="0.3", lw=0.8,
+                ax.plot(tm, vm, color="0.3", lw=0.8,
                         label="%s, largest %.2f %s" % (mlabel, f["measured_largest"], unit))
-            ax.plot(t, factor * s[col], "C0", lw=0.8, label="slosh, largest %.2f %s at %.2f s" %
-                    (np.max(np.abs(factor * s[col])), unit, t[int(np.argmax(np.abs(s[col])))]))
+            big, at = largest(t, factor * s[col])
+            ax.plot(t, factor * s[col], "C0", lw=0.8, label="slosh, largest %.2f %s at %.2f s" % (big, unit, at))
             ax.set_ylabel("%s [%s]" % (label, unit))
             ax.legend(loc="upper left", fontsize=8)
         elif kind == "load":
