@@ -74,6 +74,7 @@ slosh_add_test(test_scheduler SOURCES test_scheduler.cpp WITH_TEST_MODULES)
 slosh_add_test(test_snapshots SOURCES test_snapshots.cpp WITH_TEST_MODULES)
 slosh_add_test(test_summary SOURCES test_summary.cpp WITH_TEST_MODULES)
 slosh_add_test(test_exit_codes SOURCES test_exit_codes.cpp WITH_TEST_MODULES)
+slosh_add_test(test_build_info SOURCES test_build_info.cpp WITH_TEST_MODULES)
 slosh_add_test(test_restart SOURCES test_restart.cpp WITH_TEST_MODULES)
 slosh_add_test(test_docs SOURCES test_docs.cpp WITH_TEST_MODULES)
 

@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "slosh/framework/build_info.hpp"
 #include "slosh/framework/case.hpp"
 #include "slosh/framework/registry.hpp"
 
@@ -272,6 +273,7 @@ void Simulation::start() {
   const bool restarting = !options_.restart_file.empty();
   log_.open((fs::path(context_.output_dir) / "run.log").string(), restarting);
   log_.set_before_echo(clear_progress_line, &progress_line_live_);
+  log_.detail(build_info_line());
   {
     std::ofstream cfg((fs::path(context_.output_dir) / "config.json").string());
     cfg << config_.dump(2) << '\n';
@@ -281,6 +283,26 @@ void Simulation::start() {
   if (restarting) {
     std::map<std::string, std::string> attrs;
     checkpoint = read_state_file(options_.restart_file, &attrs);
+    // A restart continues a run bitwise only with the build that wrote the checkpoint.
+    {
+      const auto& b = build_info();
+      std::string theirs = "a build that did not record its commit";
+      bool same = false;
+      if (const auto it = attrs.find(kBuildAttribute); it != attrs.end()) {
+        const auto j = Json::parse(it->second, nullptr, false);
+        if (j.is_object() && j.contains("commit") && j.contains("dirty")) {
+          BuildInfo c;
+          c.commit = j.value("commit", std::string("unknown"));
+          c.dirty = j.value("dirty", false);
+          theirs = "commit " + build_commit_label(c);
+          same = c.commit == b.commit && b.commit != "unknown" && !c.dirty && !b.dirty;
+        }
+      }
+      if (!same)
+        log_.warning("restart: the checkpoint was written by " + theirs + ", this is commit " +
+                     build_commit_label(b) + ": the run goes on, but bitwise continuation is assured only "
+                     "with the build that wrote it");
+    }
     const auto old = Json::parse(attrs.count("config") ? attrs.at("config") : "{}");
     if (!old.contains("modules") || old.at("modules").size() != config_.at("modules").size())
       throw FileError(options_.restart_file, "the checkpoint was written by a case with other modules");
@@ -401,7 +423,9 @@ State Simulation::save_kernel() const {
 void Simulation::write_checkpoint(const std::string& why) {
   const auto file = (std::filesystem::path(context_.output_dir) / "checkpoint.h5").string();
   // Group by group: one module's state in memory at a time (the same tree as save_all()).
-  StateFileWriter w(file, {{"config", config_.dump()}, {"slosh_version", "0.1.0"}});
+  StateFileWriter w(file, {{"config", config_.dump()},
+                           {"slosh_version", build_info().version},
+                           {kBuildAttribute, build_info_json().dump()}});
   {
     State kernel_only = save_kernel();
     w.write("kernel", kernel_only.group("kernel"));
@@ -493,6 +517,7 @@ void Simulation::write_summary(const std::string& end_reason, ExitCode code) {
   const auto seg_steps = static_cast<double>(steps_ - steps_at_start_);
   Json s = Json::object();
   s["case"] = options_.case_name;
+  s["build"] = build_info_json();
   s["particles"] = nullptr;
   s["steps"] = steps_;
   s["simulated_time"] = time_ - start_time_;

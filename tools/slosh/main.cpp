@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "slosh/framework/build_info.hpp"
 #include "slosh/framework/case.hpp"
 #include "slosh/framework/error.hpp"
 #include "slosh/framework/kernel.hpp"
@@ -19,7 +20,7 @@ const char* kUsage = R"(usage:
   slosh run CASE.json [--set PATH=VALUE]... [--out DIR] [--restart CHECKPOINT.h5] [--quiet]
   slosh check CASE.json [--set PATH=VALUE]...   validate and print the resolved configuration
   slosh schema                                  print the parameter reference (markdown)
-  slosh version
+  slosh version [--json]                        this build: version, commit, compiler, libraries
 
 PATH uses dots and [i] indices, e.g. --set modules[0].fluid.density=1000; modules[NAME]
 selects a module by name, e.g. --set modules[fluid].ppe.tolerance=1e-8.
@@ -29,7 +30,7 @@ Exit codes: 0 completed, 2 bad input, 3 file error, 4 numerical trouble, 5 inter
 struct Args {
   std::string command, case_file, out, restart;
   std::vector<std::string> sets;
-  bool quiet = false;
+  bool quiet = false, json = false;
 };
 
 Args parse(int argc, char** argv) {
@@ -48,6 +49,7 @@ Args parse(int argc, char** argv) {
     else if (s == "--out") a.out = value("--out");
     else if (s == "--restart") a.restart = value("--restart");
     else if (s == "--quiet" || s == "-q") a.quiet = true;
+    else if (s == "--json" && a.command == "version") a.json = true;
     else if (s == "--help" || s == "-h") a.command = "help";
     else if (!s.empty() && s[0] == '-') throw fw::UsageError("unknown option " + s);
     else if (a.case_file.empty()) a.case_file = s;
@@ -86,7 +88,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (a.command == "version") {
-      std::cout << "slosh 0.1.0\n";
+      if (a.json) {
+        std::cout << fw::build_info_json().dump(2) << '\n';
+        return 0;
+      }
+      const auto& b = fw::build_info();
+      std::cout << fw::build_info_line() << '\n'
+                << "  commit      " << b.commit << (b.dirty ? " (tracked files changed since)" : "") << '\n'
+                << "  flags       " << b.cxx_flags << '\n'
+                << "  Eigen " << b.eigen << ", SUNDIALS " << b.sundials << ", HDF5 " << b.hdf5 << " (" << b.hdf5_link
+                << "), nlohmann-json " << b.nlohmann_json << ", OpenMP " << b.openmp << '\n';
       return 0;
     }
     if (a.command == "schema") {
