@@ -80,6 +80,21 @@ def slope(t, y, t_from):
     return float(np.polyfit(t[m], y[m], 1)[0]) if m.sum() > 2 else float("nan")
 
 
+def build_text(run_dir):
+    """Which build made a run: its commit's first 12 digits ("+dirty" if tracked files had
+    changed), from summary.json's "build" (slosh version --json); "unrecorded" for a run of a
+    build before the record existed."""
+    try:
+        with open(os.path.join(run_dir, "summary.json")) as f:
+            b = json.load(f).get("build")
+    except (OSError, ValueError):
+        return "no summary"
+    if not isinstance(b, dict) or "commit" not in b:
+        return "unrecorded"
+    c = b["commit"]
+    return c if c == "unknown" else c[:12] + ("+dirty" if b.get("dirty") else "")
+
+
 def end_text(summary):
     """"completed", or a short form of what stopped the run (its step, time and cause)."""
     if summary is None:
