@@ -23,6 +23,9 @@ repeat="${BENCH_REPEAT:-1}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-active}"
+# which build is measured: the figures belong to it (slosh version)
+echo "build: $("$slosh" version | head -n 1); $threads thread(s), $(nproc) core(s), load average $(cut -d ' ' -f 1-3 /proc/loadavg)"
+echo
 echo "| l0 [mm] | particles | steps | particle-steps/s | neighbours | PPE assembly | PPE solve | rest | CG iterations | bytes/particle |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for ((r = 1; r <= repeat; ++r)); do
