@@ -37,21 +37,7 @@ std::string first_line_of(const std::string& command) {
   return s;
 }
 
-Json small_case() {
-  return {{"description", "build record"},
-          {"simulation",
-           {{"end_time", 0.2},
-            {"snapshot_interval", 0.05},
-            {"checkpoint_interval", 0.08},
-            {"threads", 1}}},
-          {"modules",
-           {{{"name", "osc"},
-             {"type", "harmonic_oscillator"},
-             {"frequency", 1.3},
-             {"initial_position", 0.05},
-             {"steps_per_period", 150}},
-            {{"name", "pts"}, {"type", "test_points"}, {"max_dt", 1.0}}}}};
-}
+Json small_case() { return slosh::test::oscillator_case(0.2); }
 
 /// The root attribute `slosh_build` of an HDF5 file, parsed.
 Json build_attribute(const std::string& file) {

@@ -172,26 +172,14 @@ TEST(Series, RestartCutsTheFileBackToTheCheckpointAndContinues) {
 namespace {
 
 Json modules_case(double end_time) {
-  return {
-      {"description", "restart with the test modules"},
-      {"simulation",
-       {{"end_time", end_time},
-        {"snapshot_interval", 0.05},
-        {"checkpoint_interval", 0.08},
-        {"threads", 1}}},
-      {"modules",
-       {{{"name", "osc"},
-         {"type", "harmonic_oscillator"},
-         {"frequency", 1.3},
-         {"initial_position", 0.05},
-         {"steps_per_period", 150}},
-        {{"name", "probe"}, {"type", "test_probe"}, {"max_dt", 3e-3}, {"signal", {{"phase", 0.3}}}},
-        {{"name", "pts"}, {"type", "test_points"}, {"max_dt", 1.0}}}},
-      {"couplers",
-       {{{"quantity", "tank.kinematics"},
-         {"from", "osc"},
-         {"to", "probe"},
-         {"scheme", "test_relay"}}}}};
+  // the oscillator and the points, with a probe between them that the oscillator's motion drives
+  Json c = slosh::test::oscillator_case(end_time);
+  c["description"] = "restart with the test modules";
+  auto& m = c["modules"];
+  m.insert(m.begin() + 1,
+           Json{{"name", "probe"}, {"type", "test_probe"}, {"max_dt", 3e-3}, {"signal", {{"phase", 0.3}}}});
+  c["couplers"] = {{{"quantity", "tank.kinematics"}, {"from", "osc"}, {"to", "probe"}, {"scheme", "test_relay"}}};
+  return c;
 }
 
 /// The two final checkpoints hold the same run: every module and coupler field bitwise, and

@@ -204,4 +204,20 @@ std::string source_path(const std::string& relative) {
   return (fs::path(SLOSH_SOURCE_DIR) / relative).string();
 }
 
+Json oscillator_case(double end_time) {
+  return {{"description", "the test modules"},
+          {"simulation",
+           {{"end_time", end_time},
+            {"snapshot_interval", 0.05},
+            {"checkpoint_interval", 0.08},
+            {"threads", 1}}},
+          {"modules",
+           {{{"name", "osc"},
+             {"type", "harmonic_oscillator"},
+             {"frequency", 1.3},
+             {"initial_position", 0.05},
+             {"steps_per_period", 150}},
+            {{"name", "pts"}, {"type", "test_points"}, {"max_dt", 1.0}}}}};
+}
+
 }  // namespace slosh::test

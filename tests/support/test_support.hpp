@@ -98,4 +98,9 @@ std::string error_of(const std::function<void()>& fn);
 /// Path of a file in the source tree (cases, ...).
 std::string source_path(const std::string& relative);
 
+/// A small case of the test modules (tests/modules): a harmonic oscillator "osc" (1.3 Hz, 150
+/// steps a period, from 0.05) and a point set "pts" whose snapshots make HDF5 files; one thread,
+/// snapshots every 0.05 s, checkpoints every 0.08 s, up to `end_time` s.
+Json oscillator_case(double end_time);
+
 }  // namespace slosh::test
