@@ -274,6 +274,11 @@ TEST(Restart, StoppedHalfWayAndRestartedEndsBitwiseEqual) {
   const auto pa = percents(slosh::test::read_text(a / "run.log"));
   const auto pb = percents(slosh::test::read_text(b / "run.log"));
   ASSERT_EQ(pa.size(), 10u);  // 10 %, 20 %, ..., 100 %
+  // each line gives the time left at the loop's pace, none at the end
+  const auto log_a = slosh::test::read_text(a / "run.log");
+  EXPECT_NE(log_a.find("progress 100%: t = 0.2 s, step "), std::string::npos);
+  EXPECT_NE(log_a.find(" s, left 00:00:00\n"), std::string::npos);
+  EXPECT_EQ(log_a.find("left --:--:--"), std::string::npos);
   EXPECT_EQ(pb.size(), pa.size());
   EXPECT_TRUE(std::is_sorted(pb.begin(), pb.end()) && std::adjacent_find(pb.begin(), pb.end()) == pb.end())
       << "progress lines of the restarted run are not one per tenth";

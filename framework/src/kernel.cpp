@@ -495,11 +495,13 @@ void Simulation::progress(bool force) {
   const auto now = std::chrono::steady_clock::now();
   if (!force && now - last_progress_ < std::chrono::milliseconds(500)) return;
   last_progress_ = now;
-  const double wall = std::chrono::duration<double>(now - wall_start_).count();
   const double done = time_ - start_time_;
   const auto seg_steps = static_cast<double>(steps_ - steps_at_start_);
-  const double rate = wall > 0 ? seg_steps / wall : 0.0;
-  const double sim_rate = wall > 0 ? (time_ - start_time_) / wall : 0.0;
+  const double rate = loop_seconds_ > 0 ? seg_steps / loop_seconds_ : 0.0;
+  // the pace of this segment's time loop, without the set-up before it (an MPS scene's
+  // relaxation can take longer than the first steps) and without a restarted run's earlier
+  // segments, so that the time left is neither too long at first nor too short after a restart
+  const double sim_rate = loop_seconds_ > 0 ? (time_ - segment_start_) / loop_seconds_ : 0.0;
   const double left = sim_rate > 0 ? (end_time_ - time_) / sim_rate : NAN;
   char line[256];
   std::snprintf(line, sizeof(line), "\r\033[Kt = %.4f / %.4f s (%.1f%%) | step %lld | %.1f steps/s | dt %.3g s | left %s",
@@ -610,6 +612,7 @@ ExitCode Simulation::run() {
   // The next tenth of the run's span to log progress at: after a restart, the first one past the
   // checkpoint's time (not 10 %, which would log every step until the count caught up).
   const double span = end_time_ - start_time_;
+  segment_start_ = time_;
   double next_log = span > 0 ? (std::floor(10.0 * (time_ - start_time_) / span + 1e-9) + 1.0) / 10.0 : 0.1;
   try {
     const double eps = 1e-12 * std::max(1.0, std::abs(end_time_));
@@ -653,8 +656,13 @@ ExitCode Simulation::run() {
       const double frac = (time_ - start_time_) / (end_time_ - start_time_);
       if (frac >= next_log) {
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-        log_.detail("progress " + format_number(std::round(frac * 100)) + "%: t = " + format_number(time_) +
-                    " s, step " + std::to_string(steps_) + ", wall " + format_number(wall) + " s");
+        // the time left at this segment's pace (as the terminal's progress line has it)
+        const double left = time_ > segment_start_ ? (end_time_ - time_) * loop_seconds_ / (time_ - segment_start_) : NAN;
+        char line[160];
+        std::snprintf(line, sizeof(line), "progress %.0f%%: t = %.6g s, step %lld, wall %.1f s, left %s",
+                      std::round(frac * 100), time_, static_cast<long long>(steps_), wall,
+                      format_duration(left).c_str());
+        log_.detail(line);
         next_log += 0.1;
       }
     }

@@ -99,6 +99,7 @@ class Simulation {
   double coupler_seconds_ = 0.0, state_seconds_ = 0.0, output_seconds_ = 0.0, loop_seconds_ = 0.0;
   std::chrono::steady_clock::time_point wall_start_, last_progress_;
   double wall_before_ = 0.0;  ///< wall time of earlier segments of a restarted run
+  double segment_start_ = 0.0;  ///< simulated time at which this segment's time loop began [s]
   bool show_progress_ = false;
   bool progress_line_live_ = false;
   bool started_ = false;  ///< start() completed: every module initialised
