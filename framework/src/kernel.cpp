@@ -490,6 +490,11 @@ void Simulation::after_step() {
   }
 }
 
+double Simulation::seconds_left() const {
+  return time_ > segment_start_ && loop_seconds_ > 0 ? (end_time_ - time_) * loop_seconds_ / (time_ - segment_start_)
+                                                     : NAN;
+}
+
 void Simulation::progress(bool force) {
   if (!show_progress_) return;
   const auto now = std::chrono::steady_clock::now();
@@ -498,11 +503,7 @@ void Simulation::progress(bool force) {
   const double done = time_ - start_time_;
   const auto seg_steps = static_cast<double>(steps_ - steps_at_start_);
   const double rate = loop_seconds_ > 0 ? seg_steps / loop_seconds_ : 0.0;
-  // the pace of this segment's time loop, without the set-up before it (an MPS scene's
-  // relaxation can take longer than the first steps) and without a restarted run's earlier
-  // segments, so that the time left is neither too long at first nor too short after a restart
-  const double sim_rate = loop_seconds_ > 0 ? (time_ - segment_start_) / loop_seconds_ : 0.0;
-  const double left = sim_rate > 0 ? (end_time_ - time_) / sim_rate : NAN;
+  const double left = seconds_left();
   char line[256];
   std::snprintf(line, sizeof(line), "\r\033[Kt = %.4f / %.4f s (%.1f%%) | step %lld | %.1f steps/s | dt %.3g s | left %s",
                 time_, end_time_, 100.0 * done / (end_time_ - start_time_),
@@ -656,12 +657,10 @@ ExitCode Simulation::run() {
       const double frac = (time_ - start_time_) / (end_time_ - start_time_);
       if (frac >= next_log) {
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
-        // the time left at this segment's pace (as the terminal's progress line has it)
-        const double left = time_ > segment_start_ ? (end_time_ - time_) * loop_seconds_ / (time_ - segment_start_) : NAN;
         char line[160];
         std::snprintf(line, sizeof(line), "progress %.0f%%: t = %.6g s, step %lld, wall %.1f s, left %s",
                       std::round(frac * 100), time_, static_cast<long long>(steps_), wall,
-                      format_duration(left).c_str());
+                      format_duration(seconds_left()).c_str());
         log_.detail(line);
         next_log += 0.1;
       }

@@ -17,8 +17,8 @@ struct BuildInfo {
   std::string build_type;   ///< CMAKE_BUILD_TYPE
   std::string compiler;     ///< compiler and version
   std::string cxx_flags;    ///< the flags of the build type, and -march=native or sanitizers if on
-  std::string eigen, sundials, hdf5, hdf5_link, nlohmann_json,
-      openmp;  ///< versions; HDF5 static or shared
+  // the libraries' versions, and whether HDF5 was linked "static" or "shared"
+  std::string eigen, sundials, hdf5, hdf5_link, nlohmann_json, openmp;
 };
 
 /// The name of the string attribute, holding build_info_json(), at the root of every checkpoint
@@ -29,7 +29,7 @@ inline constexpr const char* kBuildAttribute = "slosh_build";
 [[nodiscard]] const BuildInfo& build_info();
 /// The same as a JSON object (summary.json's "build", `slosh version --json`).
 [[nodiscard]] nlohmann::json build_info_json();
-/// One line for the log: "slosh 0.1.0, commit 30dabb0 (2026-12-25), Release, GNU 12.2.0".
+/// One line for the log: "slosh 0.1.0, commit 30dabb0cf5c5 (2026-12-25), Release, GNU 12.2.0".
 [[nodiscard]] std::string build_info_line();
 /// A short name of the commit: its first 12 digits, "+dirty" if tracked files had changed.
 [[nodiscard]] std::string build_commit_label(const BuildInfo& b);

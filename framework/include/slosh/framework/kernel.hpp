@@ -100,6 +100,10 @@ class Simulation {
   std::chrono::steady_clock::time_point wall_start_, last_progress_;
   double wall_before_ = 0.0;  ///< wall time of earlier segments of a restarted run
   double segment_start_ = 0.0;  ///< simulated time at which this segment's time loop began [s]
+  /// Wall time to the end at this segment's pace so far [s]: the time loop's own, without the
+  /// set-up before it (an MPS scene's relaxation can take longer than the first steps) and
+  /// without a restarted run's earlier segments; NaN before the first step.
+  [[nodiscard]] double seconds_left() const;
   bool show_progress_ = false;
   bool progress_line_live_ = false;
   bool started_ = false;  ///< start() completed: every module initialised
