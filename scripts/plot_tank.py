@@ -136,7 +136,8 @@ def figures(run, measured=None, use_default=True):
     col, label, factor, unit = dofs[0]
     big, at = largest(t, factor * s[col])
     out = {"case": summary.get("case", os.path.basename(os.path.normpath(run))), "dof": label,
-           "unit": unit, "largest": big, "at": at, "series": s, "dofs": dofs}
+           "unit": unit, "largest": big, "at": at, "series": s, "dofs": dofs,
+           "footer": sr.cost_text(summary)}
     if measured is not None:
         path, column, mlabel = measured
         tm, vm = read_columns(path, [1, column])
@@ -211,6 +212,8 @@ def draw(f, png):
         title += " (%+.1f %% against the measured %.2f)" % (100 * f["error"], f["measured_largest"])
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
+    if f.get("footer"):  # the build and the cost of the run drawn
+        fig.text(0.995, 0.003, f["footer"], ha="right", va="bottom", fontsize=6, color="0.4")
     fig.savefig(png, dpi=110)
     plt.close(fig)
 
@@ -239,7 +242,9 @@ def selftest():
         with open(os.path.join(d, "config.json"), "w") as fh:
             json.dump({"modules": [{"name": "tank", "type": "rigid_body"}, {"name": "fluid", "type": "mps"}]}, fh)
         with open(os.path.join(d, "summary.json"), "w") as fh:
-            json.dump({"case": "synthetic"}, fh)
+            json.dump({"case": "synthetic", "build": {"commit": "0123456789ab" + "c" * 28, "dirty": False},
+                       "particles": {"fluid": 1000, "wall": 200, "dummy": 34}, "steps": 4000,
+                       "wall_time_s": 1234.4, "threads": 2}, fh)
         with open(os.path.join(d, "rigid.csv"), "w") as fh:
             fh.write("time [s],theta [rad],theta_rate [rad/s],fluid_force_x [N],fluid_force_y [N],fluid_moment [N m]\n")
             for a, b in zip(t, theta):
@@ -260,6 +265,8 @@ def selftest():
         check("relative error", f["error"], want / np.max(np.abs(vm[tm <= 4.0])) - 1.0, 1e-9)
         check("iterations per step", f["iterations_per_step"], 2.5, 1e-3)
         check("steps not converged", f["unconverged"], 1, 0)
+        footer = "slosh 0123456789ab; 1,234 particles, 4,000 steps, 1,234 s on 2 threads"
+        check("footer: the run's build and cost (%s)" % f["footer"], float(f["footer"] == footer), 1.0, 0)
         png = os.path.join(d, "tank.png")
         draw(f, png)
         check("PNG written (bytes > 10 kB)", float(os.path.getsize(png) > 10000), 1.0, 0)

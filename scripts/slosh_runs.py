@@ -80,19 +80,42 @@ def slope(t, y, t_from):
     return float(np.polyfit(t[m], y[m], 1)[0]) if m.sum() > 2 else float("nan")
 
 
-def build_text(run_dir):
-    """Which build made a run: its commit's first 12 digits ("+dirty" if tracked files had
-    changed), from summary.json's "build" (slosh version --json); "unrecorded" for a run of a
-    build before the record existed."""
-    try:
-        with open(os.path.join(run_dir, "summary.json")) as f:
-            b = json.load(f).get("build")
-    except (OSError, ValueError):
-        return "no summary"
+def commit_label(summary):
+    """The commit of the build that made a run, from its summary.json's "build" (slosh version
+    --json): the first 12 digits, "+dirty" if tracked files had changed, "unknown" outside a git
+    checkout; None for a run of a build from before the record existed."""
+    b = summary.get("build") if isinstance(summary, dict) else None
     if not isinstance(b, dict) or "commit" not in b:
-        return "unrecorded"
+        return None
     c = b["commit"]
     return c if c == "unknown" else c[:12] + ("+dirty" if b.get("dirty") else "")
+
+
+def build_text(run_dir):
+    """commit_label of a run folder; "unrecorded" without the record, "no summary" without the file."""
+    try:
+        with open(os.path.join(run_dir, "summary.json")) as f:
+            summary = json.load(f)
+    except (OSError, ValueError):
+        return "no summary"
+    return commit_label(summary) or "unrecorded"
+
+
+def cost_text(summary):
+    """A run's build and cost in one line, for a figure's footer: "slosh 1772389678d4; 4,194
+    particles, 45,273 steps, 1,096 s on 1 thread" (from summary.json; "" without one)."""
+    if not summary:
+        return ""
+    cost = []
+    n = summary.get("particles")
+    if isinstance(n, dict):
+        cost.append("{:,} particles".format(sum(int(v) for v in n.values())))
+    if summary.get("steps") is not None:
+        cost.append("{:,} steps".format(int(summary["steps"])))
+    if summary.get("wall_time_s") is not None:
+        threads = summary.get("threads", 1)
+        cost.append("{:,.0f} s on {} thread{}".format(summary["wall_time_s"], threads, "" if threads == 1 else "s"))
+    return "slosh " + (commit_label(summary) or "(build unrecorded)") + ("; " + ", ".join(cost) if cost else "")
 
 
 def end_text(summary):
