@@ -40,6 +40,7 @@ def main():
     ax.legend(loc="lower right")
     ax.grid(alpha=0.3)
     fig.tight_layout()
+    sr.draw_footer(fig, sr.run_cost_text(run))  # the build and the cost of the run drawn
     png = os.path.join(run, "sensor.png")
     fig.savefig(png, dpi=120)
     print("wrote", png)

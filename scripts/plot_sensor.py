@@ -32,7 +32,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import slosh_runs  # noqa: E402  (cost_text: the run's build and cost, for the footer)
+import slosh_runs  # noqa: E402  (the footer: the run's build and cost)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 S1_RECORD = os.path.join(ROOT, "cases", "data", "spheric10", "lateral_water_1x_S1_pressure_minmax.txt")
@@ -158,11 +158,7 @@ def main():
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    summary_file = os.path.join(a.run, "summary.json")
-    if os.path.isfile(summary_file):  # the build and the cost of the run drawn
-        with open(summary_file) as f:
-            fig.text(0.995, 0.003, slosh_runs.cost_text(json.load(f)), ha="right", va="bottom", fontsize=6,
-                     color="0.4")
+    slosh_runs.draw_footer(fig, slosh_runs.run_cost_text(a.run))  # the build and the cost of the run drawn
     out = a.out or os.path.join(a.run, "%s_pressure.png" % a.sensor)
     fig.savefig(out, dpi=120)
     print(out)

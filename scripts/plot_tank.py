@@ -212,8 +212,7 @@ def draw(f, png):
         title += " (%+.1f %% against the measured %.2f)" % (100 * f["error"], f["measured_largest"])
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    if f.get("footer"):  # the build and the cost of the run drawn
-        fig.text(0.995, 0.003, f["footer"], ha="right", va="bottom", fontsize=6, color="0.4")
+    sr.draw_footer(fig, f.get("footer"))  # the build and the cost of the run drawn
     fig.savefig(png, dpi=110)
     plt.close(fig)
 

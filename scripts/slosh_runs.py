@@ -118,6 +118,21 @@ def cost_text(summary):
     return "slosh " + (commit_label(summary) or "(build unrecorded)") + ("; " + ", ".join(cost) if cost else "")
 
 
+def run_cost_text(run_dir):
+    """cost_text of a run folder's summary.json ("" without one)."""
+    try:
+        with open(os.path.join(run_dir, "summary.json")) as f:
+            return cost_text(json.load(f))
+    except (OSError, ValueError):
+        return ""
+
+
+def draw_footer(fig, text):
+    """Writes `text` (cost_text: the run's build and cost) small in the figure's lower right corner."""
+    if text:
+        fig.text(0.995, 0.003, text, ha="right", va="bottom", fontsize=6, color="0.4")
+
+
 def end_text(summary):
     """"completed", or a short form of what stopped the run (its step, time and cause)."""
     if summary is None:
