@@ -45,6 +45,11 @@ nlohmann::json build_info_json() {
             {"openmp", b.openmp}}}};
 }
 
+const std::string& build_info_text() {
+  static const std::string s = build_info_json().dump();
+  return s;
+}
+
 std::string build_commit_label(const BuildInfo& b) {
   if (b.commit == "unknown") return b.commit;
   return b.commit.substr(0, 12) + (b.dirty ? "+dirty" : "");

@@ -425,7 +425,7 @@ void Simulation::write_checkpoint(const std::string& why) {
   // Group by group: one module's state in memory at a time (the same tree as save_all()).
   StateFileWriter w(file, {{"config", config_.dump()},
                            {"slosh_version", build_info().version},
-                           {kBuildAttribute, build_info_json().dump()}});
+                           {kBuildAttribute, build_info_text()}});
   {
     State kernel_only = save_kernel();
     w.write("kernel", kernel_only.group("kernel"));

@@ -13,14 +13,6 @@
 
 namespace slosh::framework {
 
-namespace {
-/// The build's record, once: every snapshot file carries it as an attribute (build_info.hpp).
-const std::string& build_json() {
-  static const std::string s = build_info_json().dump();
-  return s;
-}
-}  // namespace
-
 void Snapshot::geometry(const std::string& frame, std::vector<double> xyz) {
   if (xyz.size() != 3 * points_) throw std::logic_error("snapshot geometry size");
   geometry_.emplace_back(frame, std::move(xyz));
@@ -67,7 +59,7 @@ SnapshotWriter::File SnapshotWriter::begin(double time, std::int64_t step, std::
 SnapshotWriter::File::File(SnapshotWriter& w, Entry e, std::string path)
     : w_(&w), e_(std::move(e)), path_(std::move(path)), tmp_(path_ + ".tmp") {
   f_ = std::make_unique<h5::Handle>(h5::create_file(tmp_));
-  h5::write_string_attribute(*f_, kBuildAttribute, build_json());
+  h5::write_string_attribute(*f_, kBuildAttribute, build_info_text());
   h5::write_doubles(*f_, "time", &e_.time, 1);
   h5::write_int64(*f_, "step", &e_.step, 1);
 }

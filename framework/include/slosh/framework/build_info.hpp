@@ -29,6 +29,8 @@ inline constexpr const char* kBuildAttribute = "slosh_build";
 [[nodiscard]] const BuildInfo& build_info();
 /// The same as a JSON object (summary.json's "build", `slosh version --json`).
 [[nodiscard]] nlohmann::json build_info_json();
+/// build_info_json() as compact text, made once: the kBuildAttribute of the HDF5 files.
+[[nodiscard]] const std::string& build_info_text();
 /// One line for the log: "slosh 0.1.0, commit 30dabb0cf5c5 (2026-12-25), Release, GNU 12.2.0".
 [[nodiscard]] std::string build_info_line();
 /// A short name of the commit: its first 12 digits, "+dirty" if tracked files had changed.
