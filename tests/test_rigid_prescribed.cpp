@@ -315,8 +315,9 @@ TEST(RigidConfig, TableFileErrorsSurfaceWhenTheModuleIsBuilt) {
 }
 
 TEST(RigidConfig, TableScaleMultipliesEveryColumnAfterTheUnit) {
-  // A roll table in degrees with given rate and acceleration columns, read at scale 1 and 0.25
-  // through the module's config: every value a quarter, to round-off; the time is not scaled.
+  // A roll table in degrees with given rate and acceleration columns, read at scale 1, 0.25 and
+  // -1 through the module's config: every value a quarter, or of the other sign, to round-off;
+  // the time is not scaled.
   const auto dir = table_folder();
   slosh::test::write_file(dir + "/roll_columns.txt",
                           "0 0 4 -8\n0.5 2 4 -8\n1.0 4 4 -8\n1.5 6 4 -8\n2.0 8 4 -8\n");
@@ -342,12 +343,17 @@ TEST(RigidConfig, TableScaleMultipliesEveryColumnAfterTheUnit) {
   EXPECT_NEAR(quarter.rate, 0.25 * full.rate, 1e-15);
   EXPECT_NEAR(quarter.angular_acceleration, 0.25 * full.angular_acceleration, 1e-15);
   EXPECT_EQ(quarter.time, 0.75);
-  // A scale must be positive, and the error names it.
+  // -1: a table written clockwise positive, read counter-clockwise positive.
+  const auto reversed = kinematics(-1.0, "rigid_table_scale_reversed");
+  EXPECT_EQ(reversed.angle, -full.angle);
+  EXPECT_EQ(reversed.rate, -full.rate);
+  EXPECT_EQ(reversed.angular_acceleration, -full.angular_acceleration);
+  // A scale of 0 would erase the motion: refused, and the error names it.
   EXPECT_CONTAINS(
       config_error(rigid_case(
           {{"motion",
             {{"theta", {{"table", {{"file", "a.txt"}, {"unit", "deg"}, {"scale", 0.0}}}}}}}})),
-      "modules[0].motion.theta.table.scale: expected a number > 0");
+      "modules[0].motion.theta.table.scale: expected a number other than 0, found the number 0.0");
 }
 
 TEST(RigidKinematics, PureSwayDoesNotRotateAndPureRollDoesNotTranslate) {

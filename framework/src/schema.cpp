@@ -161,6 +161,8 @@ std::string range_text(const Param& p) {
     os << (p.exclusive_minimum ? "> " : ">= ") << fmt(*p.minimum);
   } else if (p.maximum) {
     os << "<= " << fmt(*p.maximum);
+  } else if (p.nonzero) {
+    os << "other than 0";
   }
   return os.str();
 }
@@ -177,7 +179,7 @@ std::string expected_number(const Param& p, const char* what) {
 void check_range(const Param& p, double v, const std::string& path, const Json& found) {
   const bool low = p.minimum && (p.exclusive_minimum ? !(v > *p.minimum) : !(v >= *p.minimum));
   const bool high = p.maximum && !(v <= *p.maximum);
-  if (!std::isfinite(v) || low || high)
+  if (!std::isfinite(v) || low || high || (p.nonzero && v == 0.0))
     throw ConfigError(path, expected_number(p, p.kind == ParamKind::integer ? "a whole number"
                                                                             : "a number"),
                       describe_json(found));

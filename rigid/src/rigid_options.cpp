@@ -45,8 +45,9 @@ Schema table_schema(bool angular) {
       .range(0, 1000);
   t.number("scale", 1.0, "-",
            "factor on the position, velocity and acceleration columns after the unit's conversion "
-           "(an amplitude study of a measured motion); 1: the table as it is")
-      .positive();
+           "(an amplitude study of a measured motion); 1: the table as it is; -1: a table "
+           "written in the opposite sign convention (an angle clockwise positive)")
+      .not_zero();
   return t;
 }
 

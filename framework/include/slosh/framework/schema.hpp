@@ -45,6 +45,7 @@ struct Param {
   bool nullable = false;       ///< null is an accepted value ("not set")
   std::optional<double> minimum, maximum;
   bool exclusive_minimum = false;
+  bool nonzero = false;        ///< number: any finite value but 0 (a factor whose sign may flip)
   std::string unit;            ///< SI unit, or "-" for dimensionless
   std::string doc;
   std::vector<std::string> choices;
@@ -58,6 +59,7 @@ struct Param {
   Param& at_least(double lo) { minimum = lo; exclusive_minimum = false; return *this; }
   Param& positive() { minimum = 0.0; exclusive_minimum = true; return *this; }
   Param& at_most(double hi) { maximum = hi; return *this; }
+  Param& not_zero() { nonzero = true; return *this; }
   Param& items(std::size_t n) { min_items = n; return *this; }
   Param& optional() { required = false; nullable = true; default_value = nullptr; return *this; }
 };
