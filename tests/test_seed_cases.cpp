@@ -40,6 +40,23 @@ Series read_spheric10(const std::string& file) {
   return s;
 }
 
+/// Pearson's correlation of two series of the same length.
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  double ma = 0.0, mb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i] / n;
+    mb += b[i] / n;
+  }
+  double ab = 0.0, aa = 0.0, bb = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += (a[i] - ma) * (b[i] - mb);
+    aa += (a[i] - ma) * (a[i] - ma);
+    bb += (b[i] - mb) * (b[i] - mb);
+  }
+  return ab / std::sqrt(aa * bb);
+}
+
 std::pair<double, double> peak_in(const std::vector<double>& t, const std::vector<double>& v,
                                   double t0, double t1) {
   double best = -1e300, at = NAN;
@@ -53,20 +70,23 @@ std::pair<double, double> peak_in(const std::vector<double>& t, const std::vecto
 
 }  // namespace
 
-// cases/spheric10_lateral_water_coarse.json (l0 = 6 mm, 15 particles of depth), the first
-// 2.8 s, one thread. Three checks against the measured S1 record:
+// cases/spheric10_lateral_water_coarse.json (l0 = 6 mm, 15 particles of depth), rolled by the
+// experiment's measured motion (cases/data/spheric10/README.md), the first 2.8 s, one thread.
+// Four checks against the measured S1 record:
 // - the quasi-static rise as the left wall first goes down (no impact, 0.2-1.4 s): the largest
-//   0.1 s mean of S1 within 35% of the measured one (347 Pa). Measured: 278 Pa at l0 = 2 mm
-//   (-20%), 255 Pa at 6 mm (-27%), and the simulated rise leads the record by about 0.12 s, as
-//   the first impact does: the roll's ramp-in is assumed (the experiment's recorded motion is
-//   not available), so only the level is compared, not the phase. 35%: the 6 mm sensor averages
-//   particles within 12 mm of a point 31 mm below the tilted surface, and its free-surface
-//   particles hold p = 0 half a spacing below the true surface (rho g l0 / 2 = 29 Pa);
+//   0.1 s mean of S1 within 25% of the measured one (347 Pa). Measured here: 292 Pa (-16%).
+//   25%: the 6 mm sensor averages particles within 12 mm of a point 31 mm below the tilted
+//   surface, and its free-surface particles hold p = 0 half a spacing below the true surface
+//   (rho g l0 / 2 = 29 Pa);
+// - the shape in time: the 0.1 s means of S1 from 0.2 to 2.8 s (26 bins: the rise, the dry
+//   wall, the impact and the plateau after it) correlate with the measured ones by at least
+//   0.85. Measured here: 0.927; with the nominal sine and an assumed 0.4 s ramp-in that the
+//   case used before, whose impact came 0.1 s early, 0.662;
 // - the first impact peak (1.9-2.8 s) between 0.5 and 1.5 times the mean of 100 repeats,
 //   37.1 mbar. The experiment's own scatter is 20% (7.3 mbar); a peak is a sub-millisecond
-//   event that a 6 mm sensor smooths: 23.0 mbar here, 33.4 mbar at 3 mm (docs/validation.md);
-// - the impact time within 0.2 s of the released run's 2.375 s (measured here: 2.257 s; the
-//   impact time is the arrival of the wave front, which a coarse resolution advances).
+//   event that a 6 mm sensor smooths (28.5 mbar here);
+// - the impact time within 0.1 s of the released run's 2.375 s (measured here: 2.409 s; with
+//   the nominal sine 2.272 s).
 // No particle crosses a wall and |volume drift| stays under 1%.
 TEST(Spheric10LateralCoarse, S1RiseAndFirstImpactAgainstTheMeasurement) {
   TempDir dir("spheric10-coarse");
@@ -80,22 +100,28 @@ TEST(Spheric10LateralCoarse, S1RiseAndFirstImpactAgainstTheMeasurement) {
   const auto t = sensors.numbers("time [s]");
   const auto p = sensors.numbers("S1 [Pa]");
   const auto m = read_spheric10(source_path("cases/data/spheric10/lateral_water_1x_S1_pressure_minmax.txt"));
-  auto largest_bin = [](const std::vector<double>& tt, const std::vector<double>& v) {
-    double best = -1e300;
-    for (double t0 = 0.2; t0 < 1.4 - 1e-9; t0 += 0.1) best = std::max(best, mean_of(v, tt, t0, t0 + 0.1));
-    return best;
+  auto bins = [](const std::vector<double>& tt, const std::vector<double>& v, double t1) {
+    std::vector<double> b;
+    for (int k = 0; 0.2 + 0.1 * k < t1 - 1e-9; ++k) b.push_back(mean_of(v, tt, 0.2 + 0.1 * k, 0.3 + 0.1 * k));
+    return b;
   };
-  const double rise = largest_bin(t, p), rise_measured = largest_bin(m.t, m.v);
+  const auto sim = bins(t, p, 2.8), measured = bins(m.t, m.v, 2.8);
+  ASSERT_EQ(sim.size(), 26U);
+  const auto rise_of = [](const std::vector<double>& b) { return *std::max_element(b.begin(), b.begin() + 12); };
+  const double rise = rise_of(sim), rise_measured = rise_of(measured);
   EXPECT_GT(rise_measured, 300.0) << "the measured record is not what the README describes";
-  EXPECT_NEAR(rise / rise_measured, 1.0, 0.35)
+  EXPECT_NEAR(rise / rise_measured, 1.0, 0.25)
       << "quasi-static S1 " << rise << " Pa, measured " << rise_measured << " Pa";
+  const double corr = correlation(sim, measured);
+  EXPECT_GE(corr, 0.85) << "the 0.1 s means of S1 do not follow the measured record in time";
   const auto [peak, peak_t] = peak_in(t, p, 1.9, 2.8);
-  std::printf("SPHERIC 10 coarse: S1 rise %.0f Pa (measured %.0f); first peak %.0f Pa at %.3f s "
-              "(measured 3710 +- 730 Pa, released run 2.375 s)\n",
-              rise, rise_measured, peak, peak_t);
+  std::printf("SPHERIC 10 coarse: S1 rise %.0f Pa (measured %.0f); 0.1 s means correlate %.3f with "
+              "the record; first peak %.0f Pa at %.3f s (measured 3710 +- 730 Pa, released run "
+              "2.375 s)\n",
+              rise, rise_measured, corr, peak, peak_t);
   EXPECT_GT(peak, 0.5 * 3710.0);
   EXPECT_LT(peak, 1.5 * 3710.0);
-  EXPECT_NEAR(peak_t, 2.375, 0.2);
+  EXPECT_NEAR(peak_t, 2.375, 0.1);
 }
 
 // cases/kishev_sway_case_b.json at l0 = 4 mm (30 particles of depth), the ramp period
