@@ -235,6 +235,29 @@ TEST(ExitCodes, AFailingMpsRunIs4) {
   EXPECT_NO_THROW((void)slosh::test::check_xdmf(dir / "out/fluid.xdmf"));  // the initial snapshot
 }
 
+TEST(ExitCodes, AParticleThrownWithinASplitStepIs4AndNamed) {
+  // The plain MPS preset with the published gradient in the quick-start SPHERIC 10 case blows up
+  // within its first steps (docs/validation.md, claim (b)). Its step 8 is split to the last level
+  // of time_step.max_halvings, and the last pieces, kept whatever they move, throw a particle
+  // (49 m/s here, against checks.max_speed = 31.6 m/s). Each piece is checked before the next: the
+  // run stops as numerical trouble naming the particle, the step and the time, where the next
+  // piece's neighbour search used to meet the particle first and stop the run with an internal
+  // error (exit code 1, "particles spread over too large a region").
+  TempDir dir("exit4-split");
+  const auto r = slosh_run(
+      {"run", slosh::test::source_path("cases/spheric10_lateral_water_coarse.json"), "--set",
+       "modules[fluid].preset=mps", "--set", "modules[fluid].operators.gradient=cmps_published",
+       "--set", "simulation.end_time=0.02", "--set", "simulation.snapshot_interval=0", "--set",
+       "simulation.threads=1", "--out", dir / "out"},
+      dir / "run", SLOSH_BINARY);
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const Json s = slosh::test::read_json(dir / "out/summary.json");
+  const auto reason = s.at("end_reason").get<std::string>();
+  EXPECT_NE(reason.find("fluid: fluid particle "), std::string::npos) << reason;
+  EXPECT_NE(reason.find("faster than checks.max_speed"), std::string::npos) << reason;
+  EXPECT_GE(s.at("mps").at("split_steps").get<int>(), 1) << "the case no longer splits a step";
+}
+
 TEST(ExitCodes, AFailureBeforeTheFirstStepIs4AndStillWritesTheSummary) {
   // Classic MPS in the standing wave: a particle is kicked past checks.max_speed while the
   // scene's relaxation settles the fluid, before t0. No step of the run exists, but the

@@ -269,6 +269,7 @@ framework::TimeStepLimit MpsModule::max_time_step() const {
 
 void MpsModule::step(double t, double dt) {
   const auto t0 = Clock::now();
+  step_start_ = t;
   split_load_ = {};
   if (opt_.on_failure == OnFailure::stop) {
     try {
@@ -336,6 +337,8 @@ void MpsModule::advance_split(double dt, int level) {
     return;
   }
   ++split_load_.pieces;
+  split_load_.elapsed += dt;
+  if (level > 0) check_motion(step_start_ + split_load_.elapsed);
   split_load_.tank[0] += dt * load_tank_[0];
   split_load_.tank[1] += dt * load_tank_[1];
   split_load_.force[0] += dt * load_.force[0];
@@ -580,8 +583,7 @@ void MpsModule::compute_loads(double dt) {
   load_.moment = mz;
 }
 
-void MpsModule::check_particles(double t) const {
-  const double l0 = opt_.l0;
+void MpsModule::check_motion(double t) const {
   for (std::size_t i = 0; i < ps_.fluid; ++i) {
     const double x = ps_.x[i], y = ps_.y[i];
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(ps_.u[i]) || !std::isfinite(ps_.v[i]) ||
@@ -605,6 +607,11 @@ void MpsModule::check_particles(double t) const {
                              "ppe.tolerance may avoid it)");
     }
   }
+}
+
+void MpsModule::check_particles(double t) const {
+  check_motion(t);
+  const double l0 = opt_.l0;
   std::int64_t crossed = 0;
   std::string first;
   for (std::size_t i = 0; i < ps_.fluid; ++i) {
