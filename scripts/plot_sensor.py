@@ -2,7 +2,8 @@
 """Draws a run's wall-sensor pressure against time, with a measured curve behind it.
 
     scripts/plot_sensor.py RUN_FOLDER [--sensor S1] [--measured FILE | --no-measured]
-                           [--out FILE.png] [--until T]
+                           [--out FILE.png] [--until T] [--mean-ms 100] [--also RUN ...]
+    scripts/plot_sensor.py --selftest
 
 RUN_FOLDER is the output folder of `slosh run` (it holds sensors.csv and config.json). The PNG
 goes into the run folder (`<sensor>_pressure.png`) unless --out says otherwise. Without
@@ -14,7 +15,12 @@ sorted by time (stably) before they are drawn (cases/data/spheric10/README.md).
 The simulated pressure is drawn as written, unfiltered, in mbar as the SPHERIC document does;
 the run's sensor averaging is stated in the legend (from config.json). The four measured impact
 peaks (cases/data/spheric10/lateral_water_1x_S1_peaks.txt) are marked when the measured curve is
-the S1 record.
+the S1 record. A second panel draws centred running means over --mean-ms milliseconds (100 by
+default; 0 leaves the panel out) of the run, of the measured record and of the runs given with
+--also (for example the same case with another motion or resolution): a raw impact peak is a
+sub-millisecond maximum that sets the upper panel's scale, and the means show what it hides,
+the quasi-static rise, the plateaus after the impacts and their timing. The record's rows are
+a min and a max per 5 ms window, so its running mean is that of those extremes.
 
 Uses Debian's python3 (numpy, matplotlib): run it as a program, not with another python.
 """
@@ -91,6 +97,26 @@ def read_peaks(file):
     return peaks
 
 
+def running_mean(t, p, width):
+    """Centred running mean over `width` seconds of samples at times t (sorted, not uniform)."""
+    c = np.concatenate([[0.0], np.cumsum(p)])
+    lo = np.searchsorted(t, t - 0.5 * width, side="left")
+    hi = np.searchsorted(t, t + 0.5 * width, side="right")
+    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)
+
+
+def read_sensor(run, sensor):
+    """Time and pressure of one sensor of a run folder (fails with a clear message)."""
+    series_file = os.path.join(run, "sensors.csv")
+    if not os.path.exists(series_file):
+        fail(series_file + ": no such file (is " + run + " the output folder of a run with sensors?)")
+    sim = read_series(series_file)
+    if sensor not in sim:
+        fail("%s has no column %s (columns: %s)" % (series_file, sensor,
+                                                   ", ".join(k for k in sim if k != "time")))
+    return sim["time"], sim[sensor]
+
+
 def sensor_note(run, sensor):
     """How the run's sensor averaged, from config.json (for the legend)."""
     try:
@@ -109,7 +135,57 @@ def sensor_note(run, sensor):
     return ""
 
 
+def selftest():
+    """The running mean against known answers, and the PNG of a synthetic run with --also."""
+    import subprocess
+    import tempfile
+    checks = []
+
+    def check(name, got, want, tol):
+        ok = abs(got - want) <= tol
+        checks.append(ok)
+        print("%-52s %12.6g  expected %12.6g  tol %.1e  %s" % (name, got, want, tol, "ok" if ok else "FAIL"))
+
+    t = np.linspace(0.0, 2.0, 2001)  # 1 ms
+    check("running mean of a constant", float(np.max(np.abs(running_mean(t, 3.0 + 0 * t, 0.1) - 3.0))), 0.0, 1e-12)
+    # A window of 0.1 s holds 101 samples, both ends included: a period of the sine and one sample
+    # more, so the mean is that sample's value / 101.
+    m = running_mean(t, np.sin(2 * np.pi * t / 0.1), 0.1)
+    check("running mean of a sine over its period", float(np.max(np.abs(m[100:-100]))), 1.0 / 101.0, 1e-6)
+    step = running_mean(t, (t >= 1.0).astype(float), 0.1)
+    check("running mean of a step, 25 ms after it", float(step[1025]), 76.0 / 101.0, 1e-12)
+    check("running mean of a step, 50 ms before it", float(step[949]), 0.0, 0)
+    with tempfile.TemporaryDirectory() as d:
+        runs = []
+        for k, shift in enumerate((0.0, 0.2)):
+            r = os.path.join(d, "run%d" % k)
+            os.mkdir(r)
+            with open(os.path.join(r, "sensors.csv"), "w") as fh:
+                fh.write("time [s],S1 [Pa]\n")
+                for a in t:
+                    fh.write("%.4f,%.6g\n" % (a, 500.0 * max(0.0, np.sin(2 * np.pi * (a - shift) / 1.6))))
+            runs.append(r)
+        png = os.path.join(d, "S1.png")
+        me = os.path.abspath(__file__)
+        done = subprocess.run([sys.executable, me, runs[0], "--also", runs[1], "--out", png],
+                              capture_output=True, text=True)
+        check("PNG with --also written (exit 0, > 10 kB)",
+              float(done.returncode == 0 and os.path.getsize(png) > 10000), 1.0, 0)
+        bad = subprocess.run([sys.executable, me, runs[0], "--mean-ms", "-5", "--out", png],
+                             capture_output=True, text=True)
+        check("refuses --mean-ms -5 (exit 2, names the option)",
+              float(bad.returncode == 2 and "--mean-ms" in bad.stderr), 1.0, 0)
+        bad = subprocess.run([sys.executable, me, runs[0], "--also", os.path.join(d, "none")],
+                             capture_output=True, text=True)
+        check("refuses an --also folder without sensors.csv",
+              float(bad.returncode == 2 and "sensors.csv: no such file" in bad.stderr), 1.0, 0)
+    print("selftest: %d of %d checks passed" % (sum(checks), len(checks)))
+    return 0 if all(checks) else 1
+
+
 def main():
+    if sys.argv[1:] == ["--selftest"]:
+        sys.exit(selftest())
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("run", help="output folder of a slosh run")
     ap.add_argument("--sensor", default="S1", help="sensor column of sensors.csv (default S1)")
@@ -117,22 +193,28 @@ def main():
     ap.add_argument("--no-measured", action="store_true", help="draw the simulation alone")
     ap.add_argument("--out", help="PNG file (default RUN/<sensor>_pressure.png)")
     ap.add_argument("--until", type=float, help="last time drawn [s] (default: the run's end)")
+    ap.add_argument("--mean-ms", type=float, default=100.0,
+                    help="width of the lower panel's running means [ms] (default 100; 0: no panel)")
+    ap.add_argument("--also", nargs="+", default=[], metavar="RUN",
+                    help="other run folders whose running means the lower panel draws too")
     a = ap.parse_args()
 
-    series_file = os.path.join(a.run, "sensors.csv")
-    if not os.path.exists(series_file):
-        fail(series_file + ": no such file (is " + a.run + " the output folder of a run with sensors?)")
-    sim = read_series(series_file)
-    if a.sensor not in sim:
-        fail("%s has no column %s (columns: %s)" % (series_file, a.sensor,
-                                                   ", ".join(k for k in sim if k != "time")))
-    t, p = sim["time"], sim[a.sensor]
+    t, p = read_sensor(a.run, a.sensor)
+    also = [(r, *read_sensor(r, a.sensor)) for r in a.also]
     until = a.until if a.until else float(t[-1])
+    width = a.mean_ms / 1000.0
+    if width < 0:
+        fail("--mean-ms: expected a width >= 0 ms, found %g" % a.mean_ms)
 
     measured = a.measured
     if measured is None and not a.no_measured and a.sensor == "S1":
         measured = S1_RECORD
-    fig, ax = plt.subplots(figsize=(10, 4.2))
+    if width > 0:
+        fig, (ax, axm) = plt.subplots(2, 1, figsize=(10, 6.6), sharex=True,
+                                      gridspec_kw={"height_ratios": [1.5, 1]})
+    else:
+        fig, ax = plt.subplots(figsize=(10, 4.2))
+        axm = None
     if measured and not a.no_measured:
         if not os.path.exists(measured):
             fail(measured + ": no such file")
@@ -145,14 +227,29 @@ def main():
                 if tp <= until:
                     ax.plot([tp], [pp / 100.0], "v", color="0.3", ms=6,
                             label="measured impact peaks" if k == 0 else None)
+        if axm is not None:
+            axm.plot(tm[keep], running_mean(tm, pm, width)[keep] / 100.0, color="0.45", lw=1.4,
+                     label="measured")
     note = sensor_note(a.run, a.sensor)
     ax.plot(t, p / 100.0, color="C0", lw=0.8,
             label="simulated %s%s" % (a.sensor, " (" + note + ")" if note else ""))
     i = int(np.argmax(p))
     ax.plot([t[i]], [p[i] / 100.0], "o", color="C0", ms=5,
             label="simulated peak %.1f mbar at %.3f s" % (p[i] / 100.0, t[i]))
+    if axm is not None:
+        axm.plot(t, running_mean(t, p, width) / 100.0, color="C0", lw=1.2,
+                 label=os.path.basename(os.path.normpath(a.run)))
+        for k, (r, tr, pr) in enumerate(also):
+            axm.plot(tr, running_mean(tr, pr, width) / 100.0, color="C%d" % (k + 1), lw=1.0,
+                     label=os.path.basename(os.path.normpath(r)))
+        axm.set_ylabel("%g ms running mean [mbar]" % a.mean_ms)
+        axm.set_xlabel("time [s]")
+        axm.grid(alpha=0.3)
+        axm.legend(loc="upper left", fontsize=8)
+        axm.set_xlim(0.0, until)
     ax.set_xlim(0.0, until)
-    ax.set_xlabel("time [s]")
+    if axm is None:
+        ax.set_xlabel("time [s]")
     ax.set_ylabel("pressure [mbar]")
     ax.set_title("%s: sensor %s" % (os.path.basename(os.path.normpath(a.run)), a.sensor))
     ax.grid(alpha=0.3)

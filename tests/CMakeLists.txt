@@ -151,3 +151,7 @@ set_tests_properties(CTestSuite.TestNamesAreUnique PROPERTIES LABELS unit TIMEOU
 # iterations) on a synthetic run folder with known answers, and its refusals of bad --measured.
 add_test(NAME PlotTank.SelfTest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_tank.py --selftest)
 set_tests_properties(PlotTank.SelfTest PROPERTIES LABELS unit TIMEOUT 120)
+# The sensor plot's running means against known answers, its PNG with a second run, and its
+# refusals of a negative --mean-ms and of a folder without sensors.csv.
+add_test(NAME PlotSensor.SelfTest COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/plot_sensor.py --selftest)
+set_tests_properties(PlotSensor.SelfTest PROPERTIES LABELS unit TIMEOUT 120)
