@@ -139,12 +139,8 @@ def selftest():
     """The running mean against known answers, and the PNG of a synthetic run with --also."""
     import subprocess
     import tempfile
-    checks = []
-
-    def check(name, got, want, tol):
-        ok = abs(got - want) <= tol
-        checks.append(ok)
-        print("%-52s %12.6g  expected %12.6g  tol %.1e  %s" % (name, got, want, tol, "ok" if ok else "FAIL"))
+    checks = slosh_runs.Checks(52)
+    check = checks.check
 
     t = np.linspace(0.0, 2.0, 2001)  # 1 ms
     check("running mean of a constant", float(np.max(np.abs(running_mean(t, 3.0 + 0 * t, 0.1) - 3.0))), 0.0, 1e-12)
@@ -179,8 +175,7 @@ def selftest():
                              capture_output=True, text=True)
         check("refuses an --also folder without sensors.csv",
               float(bad.returncode == 2 and "sensors.csv: no such file" in bad.stderr), 1.0, 0)
-    print("selftest: %d of %d checks passed" % (sum(checks), len(checks)))
-    return 0 if all(checks) else 1
+    return checks.exit_code()
 
 
 def main():

@@ -228,12 +228,8 @@ def report(f):
 
 def selftest():
     """A synthetic run folder with known answers: the figures and the PNG."""
-    checks = []
-
-    def check(name, got, want, tol):
-        ok = abs(got - want) <= tol
-        checks.append(ok)
-        print("%-44s %12.6g  expected %12.6g  tol %.1e  %s" % (name, got, want, tol, "ok" if ok else "FAIL"))
+    checks = sr.Checks(44)
+    check = checks.check
 
     with tempfile.TemporaryDirectory() as d:
         t = np.linspace(0.0, 4.0, 4001)
@@ -275,10 +271,8 @@ def selftest():
                 ok = False
             except PlotError as e:
                 ok = what in str(e)
-            checks.append(ok)
-            print("%-44s %s" % ("refuses --measured " + os.path.basename(spec), "ok" if ok else "FAIL"))
-    print("selftest: %d of %d checks passed" % (sum(checks), len(checks)))
-    return 0 if all(checks) else 1
+            checks.passed("refuses --measured " + os.path.basename(spec), ok)
+    return checks.exit_code()
 
 
 def main():

@@ -133,6 +133,27 @@ def draw_footer(fig, text):
         fig.text(0.995, 0.003, text, ha="right", va="bottom", fontsize=6, color="0.4")
 
 
+class Checks:
+    """The checks of a script's --selftest: each printed with its value, expectation and tolerance."""
+
+    def __init__(self, width=44):
+        self.width, self.results = width, []
+
+    def check(self, name, got, want, tol):
+        ok = abs(got - want) <= tol
+        self.results.append(ok)
+        print("%-*s %12.6g  expected %12.6g  tol %.1e  %s" % (self.width, name, got, want, tol, "ok" if ok else "FAIL"))
+
+    def passed(self, name, ok):
+        """A check without a number (a refusal, a file written)."""
+        self.results.append(bool(ok))
+        print("%-*s %s" % (self.width, name, "ok" if ok else "FAIL"))
+
+    def exit_code(self):
+        print("selftest: %d of %d checks passed" % (sum(self.results), len(self.results)))
+        return 0 if all(self.results) else 1
+
+
 def end_text(summary):
     """"completed", or a short form of what stopped the run (its step, time and cause)."""
     if summary is None:
