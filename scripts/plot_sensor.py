@@ -38,7 +38,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import slosh_runs  # noqa: E402  (the footer: the run's build and cost)
+import slosh_runs  # noqa: E402  (running means, the footer, the selftest's checks)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 S1_RECORD = os.path.join(ROOT, "cases", "data", "spheric10", "lateral_water_1x_S1_pressure_minmax.txt")
@@ -97,14 +97,6 @@ def read_peaks(file):
     return peaks
 
 
-def running_mean(t, p, width):
-    """Centred running mean over `width` seconds of samples at times t (sorted, not uniform)."""
-    c = np.concatenate([[0.0], np.cumsum(p)])
-    lo = np.searchsorted(t, t - 0.5 * width, side="left")
-    hi = np.searchsorted(t, t + 0.5 * width, side="right")
-    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)
-
-
 def read_sensor(run, sensor):
     """Time and pressure of one sensor of a run folder (fails with a clear message)."""
     series_file = os.path.join(run, "sensors.csv")
@@ -136,19 +128,20 @@ def sensor_note(run, sensor):
 
 
 def selftest():
-    """The running mean against known answers, and the PNG of a synthetic run with --also."""
+    """slosh_runs.running_mean against known answers, and the PNG of a synthetic run with --also."""
     import subprocess
     import tempfile
     checks = slosh_runs.Checks(52)
     check = checks.check
 
     t = np.linspace(0.0, 2.0, 2001)  # 1 ms
-    check("running mean of a constant", float(np.max(np.abs(running_mean(t, 3.0 + 0 * t, 0.1) - 3.0))), 0.0, 1e-12)
+    const = slosh_runs.running_mean(t, 3.0 + 0 * t, 0.1)
+    check("running mean of a constant", float(np.max(np.abs(const - 3.0))), 0.0, 1e-12)
     # A window of 0.1 s holds 101 samples, both ends included: a period of the sine and one sample
     # more, so the mean is that sample's value / 101.
-    m = running_mean(t, np.sin(2 * np.pi * t / 0.1), 0.1)
+    m = slosh_runs.running_mean(t, np.sin(2 * np.pi * t / 0.1), 0.1)
     check("running mean of a sine over its period", float(np.max(np.abs(m[100:-100]))), 1.0 / 101.0, 1e-6)
-    step = running_mean(t, (t >= 1.0).astype(float), 0.1)
+    step = slosh_runs.running_mean(t, (t >= 1.0).astype(float), 0.1)
     check("running mean of a step, 25 ms after it", float(step[1025]), 76.0 / 101.0, 1e-12)
     check("running mean of a step, 50 ms before it", float(step[949]), 0.0, 0)
     with tempfile.TemporaryDirectory() as d:
@@ -165,16 +158,16 @@ def selftest():
         me = os.path.abspath(__file__)
         done = subprocess.run([sys.executable, me, runs[0], "--also", runs[1], "--out", png],
                               capture_output=True, text=True)
-        check("PNG with --also written (exit 0, > 10 kB)",
-              float(done.returncode == 0 and os.path.getsize(png) > 10000), 1.0, 0)
+        checks.passed("PNG with --also written (exit 0, > 10 kB)",
+                      done.returncode == 0 and os.path.getsize(png) > 10000)
         bad = subprocess.run([sys.executable, me, runs[0], "--mean-ms", "-5", "--out", png],
                              capture_output=True, text=True)
-        check("refuses --mean-ms -5 (exit 2, names the option)",
-              float(bad.returncode == 2 and "--mean-ms" in bad.stderr), 1.0, 0)
+        checks.passed("refuses --mean-ms -5 (exit 2, names the option)",
+                      bad.returncode == 2 and "--mean-ms" in bad.stderr)
         bad = subprocess.run([sys.executable, me, runs[0], "--also", os.path.join(d, "none")],
                              capture_output=True, text=True)
-        check("refuses an --also folder without sensors.csv",
-              float(bad.returncode == 2 and "sensors.csv: no such file" in bad.stderr), 1.0, 0)
+        checks.passed("refuses an --also folder without sensors.csv",
+                      bad.returncode == 2 and "sensors.csv: no such file" in bad.stderr)
     return checks.exit_code()
 
 
@@ -223,7 +216,7 @@ def main():
                     ax.plot([tp], [pp / 100.0], "v", color="0.3", ms=6,
                             label="measured impact peaks" if k == 0 else None)
         if axm is not None:
-            axm.plot(tm[keep], running_mean(tm, pm, width)[keep] / 100.0, color="0.45", lw=1.4,
+            axm.plot(tm[keep], slosh_runs.running_mean(tm, pm, width)[keep] / 100.0, color="0.45", lw=1.4,
                      label="measured")
     note = sensor_note(a.run, a.sensor)
     ax.plot(t, p / 100.0, color="C0", lw=0.8,
@@ -232,10 +225,10 @@ def main():
     ax.plot([t[i]], [p[i] / 100.0], "o", color="C0", ms=5,
             label="simulated peak %.1f mbar at %.3f s" % (p[i] / 100.0, t[i]))
     if axm is not None:
-        axm.plot(t, running_mean(t, p, width) / 100.0, color="C0", lw=1.2,
+        axm.plot(t, slosh_runs.running_mean(t, p, width) / 100.0, color="C0", lw=1.2,
                  label=os.path.basename(os.path.normpath(a.run)))
         for k, (r, tr, pr) in enumerate(also):
-            axm.plot(tr, running_mean(tr, pr, width) / 100.0, color="C%d" % (k + 1), lw=1.0,
+            axm.plot(tr, slosh_runs.running_mean(tr, pr, width) / 100.0, color="C%d" % (k + 1), lw=1.0,
                      label=os.path.basename(os.path.normpath(r)))
         axm.set_ylabel("%g ms running mean [mbar]" % a.mean_ms)
         axm.set_xlabel("time [s]")

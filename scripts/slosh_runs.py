@@ -61,6 +61,15 @@ def read_series(path):
     return out
 
 
+def running_mean(t, p, width):
+    """Centred running mean over `width` seconds of samples at times t (sorted, not uniform): the
+    mean of the samples within width / 2 on either side, both ends included."""
+    c = np.concatenate([[0.0], np.cumsum(p)])
+    lo = np.searchsorted(t, t - 0.5 * width, side="left")
+    hi = np.searchsorted(t, t + 0.5 * width, side="right")
+    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)
+
+
 def running_mean_noise(t, p, window, t_from, t_to):
     """Standard deviation of p about its running mean over `window` seconds, for t_from <= t <= t_to
     (samples whose window leaves the series are left out)."""

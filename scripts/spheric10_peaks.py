@@ -32,14 +32,6 @@ def read(run):
     return se["time"], se["S1"]
 
 
-def running_mean(t, p, width):
-    """Centred running mean over `width` seconds (non-uniform samples: trapezoid-free box)."""
-    c = np.concatenate([[0.0], np.cumsum(p)])
-    lo = np.searchsorted(t, t - 0.5 * width, side="left")
-    hi = np.searchsorted(t, t + 0.5 * width, side="right")
-    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+")
@@ -47,7 +39,7 @@ def main():
     a = ap.parse_args()
     for run in a.runs:
         t, p = read(run)
-        pf = running_mean(t, p, 1e-3 * a.filter_ms)
+        pf = sr.running_mean(t, p, 1e-3 * a.filter_ms)
         l0 = ""
         cfg = os.path.join(run, "config.json")
         if os.path.exists(cfg):
