@@ -269,11 +269,10 @@ framework::TimeStepLimit MpsModule::max_time_step() const {
 
 void MpsModule::step(double t, double dt) {
   const auto t0 = Clock::now();
-  step_start_ = t;
   split_load_ = {};
   if (opt_.on_failure == OnFailure::stop) {
     try {
-      advance_split(dt, 0);
+      advance_split(t, dt, 0);
     } catch (const PpeFailure& f) {
       throw NumericalError(name() + ": the pressure solve did not converge at step " + std::to_string(steps_ + 1) +
                            ", t = " + fmt(t + dt) + " s: " + describe(f.result, opt_.ppe_tolerance) +
@@ -288,7 +287,10 @@ void MpsModule::step(double t, double dt) {
       const int pieces = 1 << level;
       try {
         split_load_ = {};
-        for (int k = 0; k < pieces; ++k) advance_split(dt / pieces, 0);
+        for (int k = 0; k < pieces; ++k) {
+          advance_split(t + k * (dt / pieces), dt / pieces, 0);
+          if (k + 1 < pieces) check_motion(t + (k + 1) * (dt / pieces));  // before the next piece
+        }
         if (level > 0) {
           ++retries_;
           context().log->warning(name() + ": step " + std::to_string(steps_) + " at t = " + fmt(t + dt) +
@@ -319,7 +321,7 @@ void MpsModule::step(double t, double dt) {
   timing_.total += since(t0);
 }
 
-void MpsModule::advance_split(double dt, int level) {
+void MpsModule::advance_split(double t, double dt, int level) {
   try {
     advance(dt, level < opt_.max_halvings);
   } catch (const Leap& leap) {
@@ -332,13 +334,12 @@ void MpsModule::advance_split(double dt, int level) {
           " l0, more than time_step.max_displacement = " + fmt(opt_.max_displacement) + ": redone as two halves" +
           (split_steps_ == kSplitsLogged ? " (further splits are counted in summary.json, mps.split_steps)" : ""));
     }
-    advance_split(0.5 * dt, level + 1);
-    advance_split(0.5 * dt, level + 1);
+    advance_split(t, 0.5 * dt, level + 1);
+    advance_split(t + 0.5 * dt, 0.5 * dt, level + 1);
     return;
   }
   ++split_load_.pieces;
-  split_load_.elapsed += dt;
-  if (level > 0) check_motion(step_start_ + split_load_.elapsed);
+  if (level > 0) check_motion(t + dt);
   split_load_.tank[0] += dt * load_tank_[0];
   split_load_.tank[1] += dt * load_tank_[1];
   split_load_.force[0] += dt * load_.force[0];

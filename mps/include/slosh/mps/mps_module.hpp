@@ -76,11 +76,11 @@ class MpsModule : public framework::Module {
   /// One projection step; throws PpeFailure, and Leap (with the particles put back) when
   /// may_split and a particle would move farther than time_step.max_displacement.
   void advance(double dt, bool may_split);
-  /// advance(dt), redone as two halves (recursively, to time_step.max_halvings) on a Leap.
-  /// Each piece of a split step is checked (check_motion) before the next one: a piece kept at
-  /// the last level may still throw a particle, which the next piece's neighbour search would
-  /// otherwise meet first.
-  void advance_split(double dt, int level);
+  /// advance(dt) from t, redone as two halves (recursively, to time_step.max_halvings) on a Leap.
+  /// Each piece of a split step is checked (check_motion) before the next one, as are the
+  /// sub-steps of a retried step (step()): a piece kept at the last level may still throw a
+  /// particle, which the next piece's neighbour search would otherwise meet first.
+  void advance_split(double t, double dt, int level);
   void relax();             ///< scene.relaxation: settle the arrangement before t0
   void init_surface_and_reference();
   void refresh_end_of_step_fields();
@@ -139,11 +139,9 @@ class MpsModule : public framework::Module {
   static constexpr std::int64_t kSplitsLogged = 20;  ///< the first splits each get a warning
   struct SplitLoad {  ///< the load of a step's pieces, each times its dt
     int pieces = 0;
-    double elapsed = 0.0;  ///< the pieces' time so far [s]
     std::array<double, 2> tank{0.0, 0.0}, force{0.0, 0.0};
     double moment = 0.0;
   } split_load_;
-  double step_start_ = 0.0;  ///< t at the start of the step being taken [s]
   framework::FluidLoad load_;
   std::array<double, 2> load_tank_{0.0, 0.0};
   std::vector<double> sensor_peak_, sensor_peak_time_;
