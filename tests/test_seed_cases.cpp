@@ -74,18 +74,18 @@ std::pair<double, double> peak_in(const std::vector<double>& t, const std::vecto
 // experiment's measured motion (cases/data/spheric10/README.md), the first 2.8 s, one thread.
 // Four checks against the measured S1 record:
 // - the quasi-static rise as the left wall first goes down (no impact, 0.2-1.4 s): the largest
-//   0.1 s mean of S1 within 25% of the measured one (347 Pa). Measured here: 292 Pa (-16%).
+//   0.1 s mean of S1 within 25% of the measured one (347 Pa). Measured here: 297 Pa (-14%).
 //   25%: the 6 mm sensor averages particles within 12 mm of a point 31 mm below the tilted
 //   surface, and its free-surface particles hold p = 0 half a spacing below the true surface
 //   (rho g l0 / 2 = 29 Pa);
 // - the shape in time: the 0.1 s means of S1 from 0.2 to 2.8 s (26 bins: the rise, the dry
 //   wall, the impact and the plateau after it) correlate with the measured ones by at least
-//   0.85. Measured here: 0.927; with the nominal sine and an assumed 0.4 s ramp-in that the
+//   0.85. Measured here: 0.935; with the nominal sine and an assumed 0.4 s ramp-in that the
 //   case used before, whose impact came 0.1 s early, 0.662;
 // - the first impact peak (1.9-2.8 s) between 0.5 and 1.5 times the mean of 100 repeats,
 //   37.1 mbar. The experiment's own scatter is 20% (7.3 mbar); a peak is a sub-millisecond
-//   event that a 6 mm sensor smooths (28.5 mbar here);
-// - the impact time within 0.1 s of the released run's 2.375 s (measured here: 2.409 s; with
+//   event that a 6 mm sensor smooths (34.0 mbar here);
+// - the impact time within 0.1 s of the released run's 2.375 s (measured here: 2.412 s; with
 //   the nominal sine 2.272 s).
 // No particle crosses a wall and |volume drift| stays under 1%.
 TEST(Spheric10LateralCoarse, S1RiseAndFirstImpactAgainstTheMeasurement) {
