@@ -81,7 +81,7 @@ std::pair<double, double> peak_in(const std::vector<double>& t, const std::vecto
 // - the shape in time: the 0.1 s means of S1 from 0.2 to 2.8 s (26 bins: the rise, the dry
 //   wall, the impact and the plateau after it) correlate with the measured ones by at least
 //   0.85. Measured here: 0.935; with the nominal sine and an assumed 0.4 s ramp-in that the
-//   case used before, whose impact came 0.1 s early, 0.662;
+//   case used before, whose impact came 0.1 s early, 0.662 (a 3 s run, the same bins);
 // - the first impact peak (1.9-2.8 s) between 0.5 and 1.5 times the mean of 100 repeats,
 //   37.1 mbar. The experiment's own scatter is 20% (7.3 mbar); a peak is a sub-millisecond
 //   event that a 6 mm sensor smooths (34.0 mbar here);
